@@ -6,3 +6,4 @@
 //! only place with `unsafe`).
 
 pub mod model;
+pub mod solver;

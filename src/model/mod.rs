@@ -1,9 +1,20 @@
 //! The bearing physics of MODEL.md: parameters, Hertz stiffness, kinematics, defect excitation,
 //! equations of motion, the static equilibrium and a time-stepping [`Simulation`]. No FFI here.
 
+pub mod defect;
+pub mod dynamics;
+pub mod kinematics;
 pub mod params;
+pub mod simulation;
+pub mod stiffness;
 
-pub use params::{BearingParams, Inputs};
+pub use kinematics::{characteristic_frequencies, CharacteristicFrequencies};
+pub use params::{rad_per_s_to_rpm, rpm_to_rad_per_s, BearingParams, Inputs};
+pub use simulation::{
+    Outputs, SimulationError, SimulationSettings, Simulation, Snapshot, SolverKind,
+};
+pub use stiffness::contact_stiffness;
+pub use crate::solver::SolverStats;
 
 use thiserror::Error;
 

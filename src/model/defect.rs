@@ -1,0 +1,266 @@
+//! The local inner-race defect as a time-varying displacement excitation (MODEL.md section 4;
+//! the paper's eqs. 1–2).
+
+use std::f64::consts::{PI, TAU};
+
+use super::BearingParams;
+
+/// Angular span and depth of the defect for one defect width.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DefectGeometry {
+    /// Defect angle φ_f \[rad\]; 0 when healthy.
+    pub angle: f64,
+    /// Maximum extra clearance H_m \[m\] a ball sees at the middle of the defect.
+    pub max_depth: f64,
+}
+
+impl DefectGeometry {
+    /// Geometry for width W \[m\] (0 <= W < d, validated elsewhere).
+    pub fn new(params: &BearingParams, width: f64) -> Self {
+        if width <= 0.0 {
+            return Self {
+                angle: 0.0,
+                max_depth: 0.0,
+            };
+        }
+        let d = params.ball_diameter;
+        let inner_raceway_radius = (params.pitch_diameter - d) / 2.0;
+        let angle = if params.paper_defect_angle {
+            2.0 * width / params.bore_diameter
+        } else {
+            2.0 * (width / (params.pitch_diameter - d)).asin()
+        };
+        let half = width / 2.0;
+        let r = d / 2.0;
+        // Sagitta of the ball plus sagitta of the convex raceway across the chord W: where the
+        // ball's centre drops to when it rests on both edges.
+        let sag_ball = r - (r * r - half * half).sqrt();
+        let sag_race = inner_raceway_radius
+            - (inner_raceway_radius * inner_raceway_radius - half * half)
+                .max(0.0)
+                .sqrt();
+        Self {
+            angle,
+            max_depth: params.defect_depth.min(sag_ball + sag_race),
+        }
+    }
+
+    /// True when there is no defect.
+    pub fn is_healthy(&self) -> bool {
+        self.angle <= 0.0 || self.max_depth <= 0.0
+    }
+
+    /// Excitation H \[m\] for a ball at angular distance Δ ∈ [0, 2π) behind the leading edge.
+    #[inline]
+    pub fn excitation(&self, delta: f64) -> f64 {
+        if delta >= 0.0 && delta <= self.angle && self.angle > 0.0 {
+            self.max_depth * (PI * delta / self.angle).sin()
+        } else {
+            0.0
+        }
+    }
+}
+
+/// (θ_f − θ_i) mod 2π in [0, 2π): wrap-safe, unlike mod(θ_f, 2π) − mod(θ_i, 2π).
+#[inline]
+pub fn angle_behind_leading_edge(defect_angle: f64, ball_angle: f64) -> f64 {
+    let d = (defect_angle - ball_angle).rem_euclid(TAU);
+    // rem_euclid can round up to exactly 2π for tiny negative inputs.
+    if d >= TAU {
+        0.0
+    } else {
+        d
+    }
+}
+
+/// The instants at which some ball enters or leaves the defect, in time order, over an interval
+/// where the relative angle ψ(t) = ψ0 + ω_rel (t − t0) between the defect's leading edge and
+/// ball 1 moves at constant rate. Events are ψ ≡ k·2π/Z (entry of a ball, for ω_rel > 0) and
+/// ψ ≡ k·2π/Z + φ_f (exit). Allocation-free: two integer counters walk the two lattices.
+#[derive(Clone, Debug)]
+pub struct DefectEvents {
+    t0: f64,
+    t1: f64,
+    psi0: f64,
+    rate: f64,
+    pitch: f64,
+    defect_angle: f64,
+    /// Next lattice indices for entries (ψ = k p) and exits (ψ = k p + φ_f).
+    next_entry: f64,
+    next_exit: f64,
+    direction: f64,
+}
+
+impl DefectEvents {
+    /// Events in the open interval (t0, t1) for ψ(t0) = psi0 \[rad\], rate \[rad/s\],
+    /// Z balls and defect angle φ_f \[rad\]. Empty if healthy or not moving.
+    pub fn new(
+        t0: f64,
+        t1: f64,
+        psi0: f64,
+        rate: f64,
+        ball_count: u32,
+        defect_angle: f64,
+    ) -> Self {
+        let pitch = TAU / f64::from(ball_count);
+        let direction = if rate > 0.0 {
+            1.0
+        } else if rate < 0.0 {
+            -1.0
+        } else {
+            0.0
+        };
+        let (next_entry, next_exit) = if direction > 0.0 {
+            (
+                (psi0 / pitch).floor() + 1.0,
+                ((psi0 - defect_angle) / pitch).floor() + 1.0,
+            )
+        } else {
+            (
+                (psi0 / pitch).ceil() - 1.0,
+                ((psi0 - defect_angle) / pitch).ceil() - 1.0,
+            )
+        };
+        Self {
+            t0,
+            t1,
+            psi0,
+            rate,
+            pitch,
+            defect_angle,
+            next_entry,
+            next_exit,
+            direction: if defect_angle > 0.0 { direction } else { 0.0 },
+        }
+    }
+}
+
+impl Iterator for DefectEvents {
+    type Item = f64;
+
+    fn next(&mut self) -> Option<f64> {
+        if self.direction == 0.0 {
+            return None;
+        }
+        loop {
+            let psi_entry = self.next_entry * self.pitch;
+            let psi_exit = self.next_exit * self.pitch + self.defect_angle;
+            let (psi, is_entry) = if (psi_entry - psi_exit) * self.direction <= 0.0 {
+                (psi_entry, true)
+            } else {
+                (psi_exit, false)
+            };
+            if is_entry {
+                self.next_entry += self.direction;
+            } else {
+                self.next_exit += self.direction;
+            }
+            let t = self.t0 + (psi - self.psi0) / self.rate;
+            // Slivers next to the interval ends carry no information: skip them.
+            let sliver = 1e-12 * (self.t1 - self.t0).abs().max(1e-9);
+            if t <= self.t0 + sliver {
+                continue;
+            }
+            if t >= self.t1 - sliver {
+                self.direction = 0.0;
+                return None;
+            }
+            return Some(t);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_give_the_model_md_geometry() {
+        let p = BearingParams::default();
+        let g = DefectGeometry::new(&p, 0.1778e-3);
+        assert!((g.angle - 0.011659).abs() < 5e-7, "{g:?}");
+        assert!((g.max_depth - 1.2471e-6).abs() < 5e-11, "{g:?}");
+        let paper = DefectGeometry::new(
+            &BearingParams {
+                paper_defect_angle: true,
+                ..p
+            },
+            0.1778e-3,
+        );
+        assert!((paper.angle - 2.0 * 0.1778e-3 / 25e-3).abs() < 1e-15);
+        assert!(paper.angle / g.angle > 1.2 && paper.angle / g.angle < 1.24);
+    }
+
+    #[test]
+    fn depth_is_capped_by_the_defect_depth() {
+        let p = BearingParams {
+            defect_depth: 1e-6,
+            ..Default::default()
+        };
+        assert_eq!(DefectGeometry::new(&p, 2e-3).max_depth, 1e-6);
+    }
+
+    #[test]
+    fn healthy_bearing_has_no_excitation() {
+        let g = DefectGeometry::new(&BearingParams::default(), 0.0);
+        assert!(g.is_healthy());
+        for d in [0.0, 1e-9, 0.01, 3.0] {
+            assert_eq!(g.excitation(d), 0.0);
+        }
+    }
+
+    #[test]
+    fn excitation_is_a_half_sine_over_the_defect() {
+        let g = DefectGeometry::new(&BearingParams::default(), 1e-3);
+        assert_eq!(g.excitation(0.0), 0.0);
+        assert!((g.excitation(g.angle / 2.0) - g.max_depth).abs() < 1e-18);
+        assert!(g.excitation(g.angle * 1.0001) == 0.0);
+        assert!(g.excitation(g.angle * 0.25) > 0.0);
+    }
+
+    #[test]
+    fn pass_straddling_the_wrap_is_seen() {
+        // Defect leading edge just past 0 (at 2π + 0.001), ball just below 2π: the paper's
+        // mod(θ_f,2π) − mod(θ_i,2π) gives 0.001 − (2π − 0.002) < 0 and misses the pass.
+        let g = DefectGeometry::new(&BearingParams::default(), 1e-3); // φ_f ≈ 0.066 rad
+        let theta_f = TAU + 0.001;
+        let theta_i = TAU - 0.002;
+        let delta = angle_behind_leading_edge(theta_f, theta_i);
+        assert!((delta - 0.003).abs() < 1e-12, "{delta}");
+        assert!(g.excitation(delta) > 0.0);
+        let paper = theta_f.rem_euclid(TAU) - theta_i.rem_euclid(TAU);
+        assert_eq!(g.excitation(paper), 0.0);
+        // And the wrap itself gives a value in [0, 2π).
+        assert_eq!(angle_behind_leading_edge(1.0, 1.0), 0.0);
+        let tiny = angle_behind_leading_edge(1.0, 1.0 + 1e-17);
+        assert!((0.0..TAU).contains(&tiny));
+    }
+
+    #[test]
+    fn events_alternate_entry_exit_and_match_the_angles() {
+        let z = 9;
+        let phi = 0.05;
+        let rate = 100.0;
+        let psi0 = 0.3;
+        let ev: Vec<f64> = DefectEvents::new(0.0, 0.2, psi0, rate, z, phi).collect();
+        let pitch = TAU / 9.0;
+        // ψ sweeps 20 rad: about 20/pitch = 28.6 entries and as many exits.
+        assert!((56..=58).contains(&ev.len()), "{}", ev.len());
+        for w in ev.windows(2) {
+            assert!(w[1] > w[0]);
+        }
+        for (k, t) in ev.iter().enumerate() {
+            let psi = psi0 + rate * t;
+            let m = (psi / pitch).round();
+            let on_entry = (psi - m * pitch).abs() < 1e-9;
+            let m2 = ((psi - phi) / pitch).round();
+            let on_exit = (psi - phi - m2 * pitch).abs() < 1e-9;
+            assert!(on_entry ^ on_exit, "event {k} at ψ = {psi}");
+        }
+        // Reverse rotation gives the mirrored set.
+        let back: Vec<f64> = DefectEvents::new(0.0, 0.2, psi0, -rate, z, phi).collect();
+        assert!((56..=58).contains(&back.len()));
+        assert!(DefectEvents::new(0.0, 0.2, psi0, 0.0, z, phi).next().is_none());
+        assert!(DefectEvents::new(0.0, 0.2, psi0, rate, z, 0.0).next().is_none());
+    }
+}

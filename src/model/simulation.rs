@@ -1,0 +1,507 @@
+//! A time-stepping simulation of the bearing: the state, the inputs held per step, the chosen
+//! solver, and the outputs of MODEL.md section 12.
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use super::dynamics::{BearingModel, StepSystem};
+use super::kinematics::characteristic_frequencies;
+use super::{BearingParams, Inputs, ModelError};
+use crate::solver::adaptive::AdaptiveSettings;
+use crate::solver::{
+    AdaptiveMemory, DormandPrince, Integrator, MotionState, Newmark, SolverError, SolverStats,
+};
+
+/// Which integrator advances the simulation.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum SolverKind {
+    /// Error-controlled Dormand–Prince 5(4), landing on every defect entry/exit.
+    #[default]
+    Adaptive = 0,
+    /// The paper's Newmark-β (average acceleration) with a fixed step.
+    Newmark = 1,
+}
+
+impl SolverKind {
+    /// From the FMI `solver` integer (0 adaptive, 1 Newmark-β).
+    pub fn from_index(i: i32) -> Option<SolverKind> {
+        match i {
+            0 => Some(SolverKind::Adaptive),
+            1 => Some(SolverKind::Newmark),
+            _ => None,
+        }
+    }
+
+    /// The FMI `solver` integer.
+    pub fn index(self) -> i32 {
+        self as i32
+    }
+}
+
+/// How the simulation is integrated. All in one `Copy` struct; defaults in one place.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SimulationSettings {
+    /// Integrator. Default adaptive.
+    pub solver: SolverKind,
+    /// Relative tolerance of the adaptive solver \[-\]. Default 1e-6.
+    pub tolerance: f64,
+    /// Fixed step of Newmark-β \[s\]. Default 1e-6.
+    pub newmark_step: f64,
+    /// Start from the static equilibrium (true) or from x = y = 0 (false, the paper). Default true.
+    pub start_at_equilibrium: bool,
+    /// Cap on internal steps in one `advance_to`, so that every call does bounded work.
+    /// Default 10,000,000.
+    pub max_steps_per_advance: u64,
+}
+
+impl Default for SimulationSettings {
+    fn default() -> Self {
+        Self {
+            solver: SolverKind::Adaptive,
+            tolerance: 1e-6,
+            newmark_step: 1e-6,
+            start_at_equilibrium: true,
+            max_steps_per_advance: 10_000_000,
+        }
+    }
+}
+
+/// Displacement scale of the absolute tolerance: the order of the clearance and of the static
+/// Hertz approach \[m\].
+pub const DISPLACEMENT_SCALE: f64 = 1e-5;
+/// Velocity scale of the absolute tolerance \[m/s\]: the displacement scale at 1000 rad/s.
+pub const VELOCITY_SCALE: f64 = 1e-2;
+
+impl SimulationSettings {
+    /// Checks the settings; the error names the field and value.
+    pub fn validate(&self) -> Result<(), ModelError> {
+        if !self.tolerance.is_finite() {
+            return Err(ModelError::NotFinite {
+                field: "tolerance",
+                value: self.tolerance,
+            });
+        }
+        if !(self.tolerance >= 1e-14 && self.tolerance <= 1e-1) {
+            return Err(ModelError::OutOfRange {
+                field: "tolerance",
+                value: self.tolerance,
+                limit: "must be in [1e-14, 0.1]".into(),
+            });
+        }
+        if !self.newmark_step.is_finite() {
+            return Err(ModelError::NotFinite {
+                field: "newmark_step",
+                value: self.newmark_step,
+            });
+        }
+        if !(self.newmark_step >= 1e-9 && self.newmark_step <= 1e-2) {
+            return Err(ModelError::OutOfRange {
+                field: "newmark_step",
+                value: self.newmark_step,
+                limit: "must be in [1e-9, 1e-2] s".into(),
+            });
+        }
+        if self.max_steps_per_advance == 0 {
+            return Err(ModelError::OutOfRange {
+                field: "max_steps_per_advance",
+                value: 0.0,
+                limit: "must be >= 1".into(),
+            });
+        }
+        Ok(())
+    }
+
+    fn adaptive(&self) -> AdaptiveSettings {
+        AdaptiveSettings {
+            rtol: self.tolerance,
+            atol_position: self.tolerance * DISPLACEMENT_SCALE,
+            atol_velocity: self.tolerance * VELOCITY_SCALE,
+            max_step: f64::INFINITY,
+        }
+    }
+}
+
+/// The outputs of MODEL.md section 12, SI.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Outputs {
+    /// Inner ring displacement x \[m\].
+    pub x: f64,
+    /// Inner ring displacement y \[m\].
+    pub y: f64,
+    /// Velocity ẋ \[m/s\].
+    pub vx: f64,
+    /// Velocity ẏ \[m/s\].
+    pub vy: f64,
+    /// Acceleration ẍ from the equations of motion \[m/s²\].
+    pub ax: f64,
+    /// Acceleration ÿ \[m/s²\].
+    pub ay: f64,
+    /// Total contact force on the ring, x \[N\].
+    pub contact_force_x: f64,
+    /// Total contact force on the ring, y \[N\].
+    pub contact_force_y: f64,
+    /// Its magnitude \[N\].
+    pub contact_force: f64,
+    /// Largest ball load \[N\].
+    pub max_ball_load: f64,
+    /// Number of balls in contact.
+    pub loaded_balls: u32,
+    /// Largest defect excitation H_i \[m\].
+    pub defect_excitation: f64,
+    /// Accumulated shaft angle θ_s \[rad\].
+    pub shaft_angle: f64,
+    /// Accumulated cage angle θ_c \[rad\].
+    pub cage_angle: f64,
+    /// Ball pass frequency, inner race \[Hz\].
+    pub bpfi: f64,
+    /// Ball pass frequency, outer race \[Hz\].
+    pub bpfo: f64,
+    /// Fundamental train frequency \[Hz\].
+    pub ftf: f64,
+    /// Ball spin frequency \[Hz\].
+    pub bsf: f64,
+}
+
+/// A simulation step that could not be completed.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum SimulationError {
+    /// The integrator failed; the simulation stays at the last good point.
+    #[error("solver failed: {0}")]
+    Solver(SolverError),
+    /// A target time before the current time or not finite.
+    #[error("cannot advance to t = {requested} s from t = {current} s")]
+    InvalidTime { requested: f64, current: f64 },
+}
+
+impl SimulationError {
+    /// The time the simulation is at after the error.
+    pub fn time_reached(&self) -> f64 {
+        match self {
+            SimulationError::Solver(e) => e.time_reached(),
+            SimulationError::InvalidTime { current, .. } => *current,
+        }
+    }
+}
+
+/// The integrator in use with its carried memory.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+enum SolverState {
+    Adaptive(DormandPrince<2>),
+    Newmark(Newmark),
+}
+
+/// Plain data that restores a simulation exactly (serde).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Snapshot {
+    /// Bearing parameters.
+    pub params: BearingParams,
+    /// Inputs in force.
+    pub inputs: Inputs,
+    /// Integration settings.
+    pub settings: SimulationSettings,
+    /// Start time \[s\].
+    pub start_time: f64,
+    /// Current time \[s\].
+    pub time: f64,
+    /// (x, y) \[m\] and (ẋ, ẏ) \[m/s\].
+    pub motion: MotionState<2>,
+    /// θ_s \[rad\].
+    pub shaft_angle: f64,
+    /// θ_c \[rad\].
+    pub cage_angle: f64,
+    solver: SolverState,
+}
+
+/// The bearing simulation.
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    model: BearingModel,
+    inputs: Inputs,
+    settings: SimulationSettings,
+    start_time: f64,
+    time: f64,
+    motion: MotionState<2>,
+    shaft_angle: f64,
+    cage_angle: f64,
+    solver: SolverState,
+}
+
+impl Simulation {
+    /// Validates everything and computes the start state at `start_time`.
+    pub fn new(
+        params: BearingParams,
+        inputs: Inputs,
+        settings: SimulationSettings,
+        start_time: f64,
+    ) -> Result<Self, ModelError> {
+        settings.validate()?;
+        inputs.validate(&params)?;
+        if !start_time.is_finite() {
+            return Err(ModelError::NotFinite {
+                field: "start_time",
+                value: start_time,
+            });
+        }
+        let model = BearingModel::new(params, inputs.defect_width)?;
+        let q = if settings.start_at_equilibrium {
+            model.static_equilibrium(0.0, 0.0, [inputs.load_x, inputs.load_y])?
+        } else {
+            [0.0, 0.0]
+        };
+        let solver = match settings.solver {
+            SolverKind::Adaptive => SolverState::Adaptive(DormandPrince::new(settings.adaptive())),
+            SolverKind::Newmark => SolverState::Newmark(Newmark::new(settings.newmark_step)),
+        };
+        Ok(Self {
+            model,
+            inputs,
+            settings,
+            start_time,
+            time: start_time,
+            motion: MotionState { q, v: [0.0, 0.0] },
+            shaft_angle: 0.0,
+            cage_angle: 0.0,
+            solver,
+        })
+    }
+
+    /// Current time \[s\].
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Start time \[s\].
+    pub fn start_time(&self) -> f64 {
+        self.start_time
+    }
+
+    /// Bearing parameters.
+    pub fn params(&self) -> &BearingParams {
+        self.model.params()
+    }
+
+    /// Inputs in force.
+    pub fn inputs(&self) -> &Inputs {
+        &self.inputs
+    }
+
+    /// Integration settings.
+    pub fn settings(&self) -> &SimulationSettings {
+        &self.settings
+    }
+
+    /// Effective ball stiffness K \[N/m^1.5\].
+    pub fn contact_stiffness(&self) -> f64 {
+        self.model.stiffness()
+    }
+
+    /// The derived model (stiffness, defect geometry).
+    pub fn model(&self) -> &BearingModel {
+        &self.model
+    }
+
+    /// Positions and velocities now.
+    pub fn motion(&self) -> &MotionState<2> {
+        &self.motion
+    }
+
+    /// Sets the inputs, held from now on. An invalid set is refused and changes nothing.
+    pub fn set_inputs(&mut self, inputs: Inputs) -> Result<(), ModelError> {
+        inputs.validate(self.model.params())?;
+        if inputs == self.inputs {
+            return Ok(());
+        }
+        if inputs.defect_width != self.inputs.defect_width {
+            self.model.set_defect_width(inputs.defect_width)?;
+        }
+        self.inputs = inputs;
+        if let SolverState::Adaptive(dp) = &mut self.solver {
+            dp.invalidate();
+        }
+        Ok(())
+    }
+
+    /// Sets the relative tolerance of the adaptive solver.
+    pub fn set_tolerance(&mut self, tolerance: f64) -> Result<(), ModelError> {
+        let settings = SimulationSettings {
+            tolerance,
+            ..self.settings
+        };
+        settings.validate()?;
+        self.settings = settings;
+        if let SolverState::Adaptive(dp) = &mut self.solver {
+            dp.settings = settings.adaptive();
+        }
+        Ok(())
+    }
+
+    /// Integrates exactly to `t_end` (>= time()), landing on every defect entry and exit inside
+    /// (adaptive) or with fixed steps (Newmark-β). On error the simulation stays at the last good
+    /// point.
+    pub fn advance_to(&mut self, t_end: f64) -> Result<(), SimulationError> {
+        if !(t_end.is_finite() && t_end >= self.time) {
+            return Err(SimulationError::InvalidTime {
+                requested: t_end,
+                current: self.time,
+            });
+        }
+        if t_end == self.time {
+            return Ok(());
+        }
+        let system = StepSystem::new(
+            &self.model,
+            self.inputs,
+            self.time,
+            self.shaft_angle,
+            self.cage_angle,
+        );
+        let cap = self.settings.max_steps_per_advance;
+        let mut budget = cap;
+        let result = match &mut self.solver {
+            SolverState::Adaptive(dp) => {
+                let mut t_a = self.time;
+                let mut result = Ok(());
+                for t_event in system.defect_events(t_end) {
+                    result = dp.integrate(&system, t_a, t_event, &mut self.motion, &mut budget);
+                    if result.is_err() {
+                        break;
+                    }
+                    t_a = t_event;
+                }
+                result.and_then(|()| {
+                    dp.integrate(&system, t_a, t_end, &mut self.motion, &mut budget)
+                })
+            }
+            SolverState::Newmark(nm) => {
+                nm.integrate(&system, self.time, t_end, &mut self.motion, &mut budget)
+            }
+        };
+        let reached = match &result {
+            Ok(()) => t_end,
+            Err(e) => e.time_reached(),
+        };
+        let (shaft, cage) = system.angles(reached);
+        self.shaft_angle = shaft;
+        self.cage_angle = cage;
+        self.time = reached;
+        result.map_err(|e| {
+            SimulationError::Solver(match e {
+                SolverError::TooManySteps { time_reached, .. } => SolverError::TooManySteps {
+                    time_reached,
+                    cap,
+                },
+                other => other,
+            })
+        })
+    }
+
+    /// Outputs at the current time.
+    pub fn outputs(&self) -> Outputs {
+        let system = StepSystem::new(
+            &self.model,
+            self.inputs,
+            self.time,
+            self.shaft_angle,
+            self.cage_angle,
+        );
+        let (a, contact) = system.evaluate(self.time, &self.motion.q, &self.motion.v);
+        let f = characteristic_frequencies(self.model.params(), self.inputs.shaft_speed);
+        Outputs {
+            x: self.motion.q[0],
+            y: self.motion.q[1],
+            vx: self.motion.v[0],
+            vy: self.motion.v[1],
+            ax: a[0],
+            ay: a[1],
+            contact_force_x: contact.force[0],
+            contact_force_y: contact.force[1],
+            contact_force: contact.force[0].hypot(contact.force[1]),
+            max_ball_load: contact.max_ball_load,
+            loaded_balls: contact.loaded_balls,
+            defect_excitation: contact.defect_excitation,
+            shaft_angle: self.shaft_angle,
+            cage_angle: self.cage_angle,
+            bpfi: f.bpfi,
+            bpfo: f.bpfo,
+            ftf: f.ftf,
+            bsf: f.bsf,
+        }
+    }
+
+    /// Work counters of the solver.
+    pub fn solver_stats(&self) -> SolverStats {
+        match &self.solver {
+            SolverState::Adaptive(dp) => dp.stats(),
+            SolverState::Newmark(nm) => Integrator::<2>::stats(nm),
+        }
+    }
+
+    /// Plain data that restores this simulation exactly.
+    pub fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            params: *self.model.params(),
+            inputs: self.inputs,
+            settings: self.settings,
+            start_time: self.start_time,
+            time: self.time,
+            motion: self.motion,
+            shaft_angle: self.shaft_angle,
+            cage_angle: self.cage_angle,
+            solver: self.solver.clone(),
+        }
+    }
+
+    /// Rebuilds a simulation from a snapshot, validating it.
+    pub fn from_snapshot(s: Snapshot) -> Result<Simulation, ModelError> {
+        s.settings.validate()?;
+        s.inputs.validate(&s.params)?;
+        let finite = [
+            ("start_time", s.start_time),
+            ("time", s.time),
+            ("x", s.motion.q[0]),
+            ("y", s.motion.q[1]),
+            ("vx", s.motion.v[0]),
+            ("vy", s.motion.v[1]),
+            ("shaft_angle", s.shaft_angle),
+            ("cage_angle", s.cage_angle),
+        ];
+        for (field, value) in finite {
+            if !value.is_finite() {
+                return Err(ModelError::NotFinite { field, value });
+            }
+        }
+        let consistent = match (&s.solver, s.settings.solver) {
+            (SolverState::Adaptive(dp), SolverKind::Adaptive) => {
+                dp.settings == s.settings.adaptive() && memory_is_sane(&dp.memory)
+            }
+            (SolverState::Newmark(nm), SolverKind::Newmark) => nm.step == s.settings.newmark_step,
+            _ => false,
+        };
+        if !consistent {
+            return Err(ModelError::OutOfRange {
+                field: "solver",
+                value: f64::from(s.settings.solver.index()),
+                limit: "snapshot's solver state does not match its settings".into(),
+            });
+        }
+        let model = BearingModel::new(s.params, s.inputs.defect_width)?;
+        Ok(Simulation {
+            model,
+            inputs: s.inputs,
+            settings: s.settings,
+            start_time: s.start_time,
+            time: s.time,
+            motion: s.motion,
+            shaft_angle: s.shaft_angle,
+            cage_angle: s.cage_angle,
+            solver: s.solver,
+        })
+    }
+}
+
+fn memory_is_sane(m: &AdaptiveMemory<2>) -> bool {
+    m.next_step.is_finite()
+        && m.next_step >= 0.0
+        && m.previous_error.is_finite()
+        && m.previous_error > 0.0
+}

@@ -1,0 +1,481 @@
+//! Dormand–Prince 5(4): explicit, embedded error estimate, FSAL, PI step-size control
+//! (Hairer, Nørsett & Wanner, "Solving ODEs I", section II.4 and the DOPRI5 code).
+
+use serde::{Deserialize, Serialize};
+
+use super::{Integrator, MotionState, SecondOrderSystem, SolverError, SolverStats};
+
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+// Fifth-order weights minus the embedded fourth-order ones.
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+
+/// Step-size controller constants of DOPRI5.
+const SAFETY: f64 = 0.9;
+const BETA: f64 = 0.04;
+const EXPO1: f64 = 0.2 - BETA * 0.75;
+const FAC_MIN: f64 = 0.2;
+const FAC_MAX: f64 = 10.0;
+
+/// Settings of the adaptive method.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AdaptiveSettings {
+    /// Relative tolerance \[-\]. Default 1e-6.
+    pub rtol: f64,
+    /// Absolute tolerance on positions \[units of q\]. Default 1e-12.
+    pub atol_position: f64,
+    /// Absolute tolerance on velocities \[units of q per s\]. Default 1e-9.
+    pub atol_velocity: f64,
+    /// Largest step \[s\]. Default infinity.
+    pub max_step: f64,
+}
+
+impl Default for AdaptiveSettings {
+    fn default() -> Self {
+        Self {
+            rtol: 1e-6,
+            atol_position: 1e-12,
+            atol_velocity: 1e-9,
+            max_step: f64::INFINITY,
+        }
+    }
+}
+
+/// What the method carries from one call to the next: the step-size proposal, the controller's
+/// previous error, and the first-same-as-last derivative. Part of a snapshot, so a restored
+/// simulation continues bit-identically.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct AdaptiveMemory<const N: usize> {
+    /// Proposed next step \[s\]; 0 = none yet.
+    pub next_step: f64,
+    /// Previous accepted error ratio (PI controller).
+    pub previous_error: f64,
+    /// Time and state at which `derivative` holds f (FSAL), if valid.
+    pub fsal: Option<(f64, MotionState<N>, MotionState<N>)>,
+}
+
+impl<const N: usize> Default for AdaptiveMemory<N> {
+    fn default() -> Self {
+        Self {
+            next_step: 0.0,
+            previous_error: 1e-4,
+            fsal: None,
+        }
+    }
+}
+
+/// The Dormand–Prince 5(4) integrator.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct DormandPrince<const N: usize> {
+    /// Tolerances and limits.
+    pub settings: AdaptiveSettings,
+    /// Carried state of the controller.
+    pub memory: AdaptiveMemory<N>,
+    /// Counters.
+    pub stats: SolverStats,
+}
+
+/// (dq/dt, dv/dt) = (v, a), held as a MotionState for arithmetic convenience.
+type Derivative<const N: usize> = MotionState<N>;
+
+impl<const N: usize> DormandPrince<N> {
+    /// A fresh integrator.
+    pub fn new(settings: AdaptiveSettings) -> Self {
+        Self {
+            settings,
+            memory: AdaptiveMemory::default(),
+            stats: SolverStats::default(),
+        }
+    }
+
+    /// Forgets the FSAL derivative and step proposal; call when the system itself changed
+    /// (e.g. new inputs), since they were computed for the old one.
+    pub fn invalidate(&mut self) {
+        self.memory.fsal = None;
+    }
+
+    fn derivative<S: SecondOrderSystem<N>>(
+        &mut self,
+        system: &S,
+        t: f64,
+        y: &MotionState<N>,
+    ) -> Derivative<N> {
+        self.stats.rhs_evaluations += 1;
+        MotionState {
+            q: y.v,
+            v: system.acceleration(t, &y.q, &y.v),
+        }
+    }
+
+    fn scale(&self, k: usize, y0: &MotionState<N>, y1: &MotionState<N>) -> (f64, f64) {
+        let s = &self.settings;
+        (
+            s.atol_position + s.rtol * y0.q[k].abs().max(y1.q[k].abs()),
+            s.atol_velocity + s.rtol * y0.v[k].abs().max(y1.v[k].abs()),
+        )
+    }
+
+    /// Scaled RMS norm of a derivative-like quantity relative to state y.
+    fn norm(&self, d: &MotionState<N>, y: &MotionState<N>) -> f64 {
+        let mut sum = 0.0;
+        for k in 0..N {
+            let (sq, sv) = self.scale(k, y, y);
+            sum += (d.q[k] / sq).powi(2) + (d.v[k] / sv).powi(2);
+        }
+        (sum / (2 * N) as f64).sqrt()
+    }
+
+    /// Hairer's starting step estimate.
+    fn initial_step<S: SecondOrderSystem<N>>(
+        &mut self,
+        system: &S,
+        t: f64,
+        y: &MotionState<N>,
+        f0: &Derivative<N>,
+        span: f64,
+    ) -> f64 {
+        let d0 = self.norm(y, y);
+        let d1 = self.norm(f0, y);
+        let mut h0 = if d0 < 1e-5 || d1 < 1e-5 {
+            1e-6
+        } else {
+            0.01 * d0 / d1
+        };
+        h0 = h0.min(span).min(self.settings.max_step);
+        let y1 = axpy(y, h0, f0);
+        let f1 = self.derivative(system, t + h0, &y1);
+        let mut diff = f1;
+        for k in 0..N {
+            diff.q[k] -= f0.q[k];
+            diff.v[k] -= f0.v[k];
+        }
+        let d2 = self.norm(&diff, y) / h0;
+        let dmax = d1.max(d2);
+        let h1 = if dmax <= 1e-15 {
+            (h0 * 1e-3).max(1e-6)
+        } else {
+            (0.01 / dmax).powf(0.2)
+        };
+        (100.0 * h0).min(h1).min(self.settings.max_step)
+    }
+}
+
+fn axpy<const N: usize>(y: &MotionState<N>, h: f64, k: &Derivative<N>) -> MotionState<N> {
+    let mut out = *y;
+    for i in 0..N {
+        out.q[i] += h * k.q[i];
+        out.v[i] += h * k.v[i];
+    }
+    out
+}
+
+/// y + h Σ a_j k_j.
+fn combine<const N: usize>(
+    y: &MotionState<N>,
+    h: f64,
+    terms: &[(f64, &Derivative<N>)],
+) -> MotionState<N> {
+    let mut out = *y;
+    for i in 0..N {
+        let (mut dq, mut dv) = (0.0, 0.0);
+        for (a, k) in terms {
+            dq += a * k.q[i];
+            dv += a * k.v[i];
+        }
+        out.q[i] += h * dq;
+        out.v[i] += h * dv;
+    }
+    out
+}
+
+fn is_finite<const N: usize>(y: &MotionState<N>) -> bool {
+    y.q.iter().chain(y.v.iter()).all(|x| x.is_finite())
+}
+
+impl<const N: usize> Integrator<N> for DormandPrince<N> {
+    fn integrate<S: SecondOrderSystem<N>>(
+        &mut self,
+        system: &S,
+        t0: f64,
+        t1: f64,
+        state: &mut MotionState<N>,
+        step_budget: &mut u64,
+    ) -> Result<(), SolverError> {
+        let mut t = t0;
+        let mut y = *state;
+        let mut k1 = match self.memory.fsal {
+            Some((tf, yf, kf)) if tf == t && yf == y => kf,
+            _ => self.derivative(system, t, &y),
+        };
+        if !is_finite(&k1) {
+            return Err(SolverError::NonFinite { time_reached: t });
+        }
+        let mut h = self.memory.next_step;
+        if !(h > 0.0) {
+            h = self.initial_step(system, t, &y, &k1, t1 - t0);
+        }
+        h = h.min(self.settings.max_step);
+        let mut last_rejected = false;
+        loop {
+            if *step_budget == 0 {
+                *state = y;
+                return Err(SolverError::TooManySteps {
+                    time_reached: t,
+                    cap: 0,
+                });
+            }
+            *step_budget -= 1;
+            let min_step = 16.0 * f64::EPSILON * t.abs().max(1e-3);
+            if h < min_step {
+                *state = y;
+                self.memory.fsal = None;
+                return Err(SolverError::StepSizeUnderflow {
+                    time_reached: t,
+                    step: h,
+                });
+            }
+            // Land exactly on t1 rather than leave a sliver.
+            let proposal = h;
+            let landing = t + 1.01 * h >= t1;
+            if landing {
+                h = t1 - t;
+            }
+            let k2 = self.derivative(system, t + C2 * h, &combine(&y, h, &[(A21, &k1)]));
+            let k3 = self.derivative(
+                system,
+                t + C3 * h,
+                &combine(&y, h, &[(A31, &k1), (A32, &k2)]),
+            );
+            let k4 = self.derivative(
+                system,
+                t + C4 * h,
+                &combine(&y, h, &[(A41, &k1), (A42, &k2), (A43, &k3)]),
+            );
+            let k5 = self.derivative(
+                system,
+                t + C5 * h,
+                &combine(&y, h, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
+            );
+            let k6 = self.derivative(
+                system,
+                t + h,
+                &combine(
+                    &y,
+                    h,
+                    &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
+                ),
+            );
+            let y_new = combine(
+                &y,
+                h,
+                &[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)],
+            );
+            let t_new = if landing { t1 } else { t + h };
+            let k7 = self.derivative(system, t_new, &y_new);
+
+            let mut sum = 0.0;
+            for i in 0..N {
+                let eq = h
+                    * (E1 * k1.q[i] + E3 * k3.q[i] + E4 * k4.q[i] + E5 * k5.q[i]
+                        + E6 * k6.q[i]
+                        + E7 * k7.q[i]);
+                let ev = h
+                    * (E1 * k1.v[i] + E3 * k3.v[i] + E4 * k4.v[i] + E5 * k5.v[i]
+                        + E6 * k6.v[i]
+                        + E7 * k7.v[i]);
+                let (sq, sv) = self.scale(i, &y, &y_new);
+                sum += (eq / sq).powi(2) + (ev / sv).powi(2);
+            }
+            let err = (sum / (2 * N) as f64).sqrt();
+
+            if !(err.is_finite() && is_finite(&y_new) && is_finite(&k7)) {
+                // A trial that blew up: shrink hard and retry.
+                self.stats.rejected += 1;
+                last_rejected = true;
+                h *= FAC_MIN;
+                continue;
+            }
+
+            let fac11 = err.powf(EXPO1);
+            if err <= 1.0 {
+                self.stats.steps += 1;
+                let fac = (fac11 / self.memory.previous_error.powf(BETA) / SAFETY)
+                    .clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+                let mut h_next = h / fac;
+                if last_rejected {
+                    h_next = h_next.min(h);
+                }
+                if landing {
+                    // The shortened step says nothing against the step it replaced.
+                    h_next = h_next.max(proposal);
+                }
+                self.memory.previous_error = err.max(1e-4);
+                last_rejected = false;
+                t = t_new;
+                y = y_new;
+                k1 = k7;
+                h = h_next.min(self.settings.max_step);
+                if landing {
+                    *state = y;
+                    self.memory.next_step = h;
+                    self.memory.fsal = Some((t, y, k1));
+                    return Ok(());
+                }
+            } else {
+                self.stats.rejected += 1;
+                last_rejected = true;
+                h /= (fac11 / SAFETY).min(1.0 / FAC_MIN);
+            }
+        }
+    }
+
+    fn stats(&self) -> SolverStats {
+        self.stats
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::solver::test_problems::LinearOscillator;
+
+    fn run(rtol: f64, osc: &LinearOscillator, t_end: f64, outputs: usize) -> (f64, SolverStats) {
+        let mut dp = DormandPrince::<1>::new(AdaptiveSettings {
+            rtol,
+            atol_position: rtol * 1e-3,
+            atol_velocity: rtol * 1e-3 * osc.omega,
+            max_step: f64::INFINITY,
+        });
+        let mut y = MotionState { q: [1.0], v: [0.0] };
+        let mut budget = u64::MAX;
+        let mut max_err: f64 = 0.0;
+        for k in 1..=outputs {
+            let ta = (k - 1) as f64 * t_end / outputs as f64;
+            let tb = k as f64 * t_end / outputs as f64;
+            dp.integrate(osc, ta, tb, &mut y, &mut budget).unwrap();
+            let (q, _) = osc.exact(tb);
+            max_err = max_err.max((y.q[0] - q).abs());
+        }
+        (max_err, dp.stats())
+    }
+
+    #[test]
+    fn oscillator_matches_closed_form_and_error_falls_with_tolerance() {
+        let osc = LinearOscillator {
+            omega: 2.0 * std::f64::consts::PI * 50.0,
+            zeta: 0.05,
+        };
+        let mut previous = f64::INFINITY;
+        for rtol in [1e-4, 1e-6, 1e-8, 1e-10] {
+            let (err, stats) = run(rtol, &osc, 0.2, 20);
+            assert!(err < 100.0 * rtol, "rtol {rtol}: error {err}");
+            assert!(err < previous, "error did not fall: {err} >= {previous}");
+            assert!(stats.steps > 0);
+            previous = err;
+        }
+    }
+
+    #[test]
+    fn fifth_order_step_count_scaling() {
+        // For a p-th order method the steps grow like rtol^(-1/(p+1)); with p = 4 error
+        // control (local extrapolation to 5), 100x tighter tolerance costs ~100^(1/5) = 2.5x.
+        let osc = LinearOscillator {
+            omega: 2.0 * std::f64::consts::PI * 50.0,
+            zeta: 0.0,
+        };
+        let (_, s1) = run(1e-6, &osc, 1.0, 1);
+        let (_, s2) = run(1e-8, &osc, 1.0, 1);
+        let ratio = s2.steps as f64 / s1.steps as f64;
+        assert!((2.0..3.2).contains(&ratio), "step ratio {ratio}: {s1:?} {s2:?}");
+        // FSAL: 6 evaluations per attempted step plus the start-up ones.
+        let attempts = s1.steps + s1.rejected;
+        assert!(s1.rhs_evaluations <= 6 * attempts + 3, "{s1:?}");
+    }
+
+    #[test]
+    fn lands_exactly_on_the_end_time() {
+        let osc = LinearOscillator {
+            omega: 10.0,
+            zeta: 0.1,
+        };
+        let mut dp = DormandPrince::<1>::new(AdaptiveSettings::default());
+        let mut y = MotionState { q: [1.0], v: [0.0] };
+        let mut budget = 1_000_000;
+        dp.integrate(&osc, 0.0, 0.123456789, &mut y, &mut budget)
+            .unwrap();
+        let (tf, _, _) = dp.memory.fsal.unwrap();
+        assert_eq!(tf, 0.123456789);
+    }
+
+    #[test]
+    fn budget_exhaustion_is_an_error_with_the_time_reached() {
+        let osc = LinearOscillator {
+            omega: 1000.0,
+            zeta: 0.0,
+        };
+        let mut dp = DormandPrince::<1>::new(AdaptiveSettings::default());
+        let mut y = MotionState { q: [1.0], v: [0.0] };
+        let mut budget = 10;
+        let err = dp
+            .integrate(&osc, 0.0, 10.0, &mut y, &mut budget)
+            .unwrap_err();
+        assert!(matches!(err, SolverError::TooManySteps { .. }));
+        assert!(err.time_reached() > 0.0 && err.time_reached() < 10.0);
+        assert!(y.q[0].is_finite());
+    }
+
+    struct Blowup;
+    impl SecondOrderSystem<1> for Blowup {
+        fn acceleration(&self, t: f64, _q: &[f64; 1], _v: &[f64; 1]) -> [f64; 1] {
+            [if t > 0.5 { f64::NAN } else { 1.0 }]
+        }
+        fn acceleration_jacobian(
+            &self,
+            _t: f64,
+            _q: &[f64; 1],
+            _v: &[f64; 1],
+        ) -> (nalgebra::SMatrix<f64, 1, 1>, nalgebra::SMatrix<f64, 1, 1>) {
+            unreachable!()
+        }
+    }
+
+    #[test]
+    fn non_finite_right_hand_side_stops_at_the_last_good_point() {
+        let mut dp = DormandPrince::<1>::new(AdaptiveSettings::default());
+        let mut y = MotionState { q: [0.0], v: [0.0] };
+        let mut budget = 100_000;
+        let err = dp
+            .integrate(&Blowup, 0.0, 1.0, &mut y, &mut budget)
+            .unwrap_err();
+        let t = err.time_reached();
+        assert!(t <= 0.5 && t > 0.49, "{err}");
+        assert!(y.q[0].is_finite() && (y.q[0] - 0.5 * t * t).abs() < 1e-9);
+    }
+}
