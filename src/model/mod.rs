@@ -1,6 +1,7 @@
 //! The bearing physics of MODEL.md: parameters, Hertz stiffness, kinematics, defect excitation,
 //! equations of motion, the static equilibrium and a time-stepping [`Simulation`]. No FFI here.
 
+pub mod cases;
 pub mod defect;
 pub mod dynamics;
 pub mod kinematics;

@@ -66,11 +66,13 @@ impl Default for SimulationSettings {
     }
 }
 
-/// Displacement scale of the absolute tolerance: the order of the clearance and of the static
-/// Hertz approach \[m\].
-pub const DISPLACEMENT_SCALE: f64 = 1e-5;
-/// Velocity scale of the absolute tolerance \[m/s\]: the displacement scale at 1000 rad/s.
-pub const VELOCITY_SCALE: f64 = 1e-2;
+/// Displacement scale \[m\] of the error norm: the adaptive solver keeps each step's position
+/// error below `tolerance` × this. A scale, not |x|: the ring's static offset (tens of µm) carries
+/// no information about the vibration, and a tolerance relative to it let the x-acceleration drift
+/// by 6e-3 of its peak in case 3 at 1e-6, against 9e-5 with this norm (measured).
+pub const DISPLACEMENT_SCALE: f64 = 1e-6;
+/// Velocity scale \[m/s\] of the error norm: the displacement scale at 1000 rad/s.
+pub const VELOCITY_SCALE: f64 = 1e-3;
 
 impl SimulationSettings {
     /// Checks the settings; the error names the field and value.
@@ -113,7 +115,7 @@ impl SimulationSettings {
 
     fn adaptive(&self) -> AdaptiveSettings {
         AdaptiveSettings {
-            rtol: self.tolerance,
+            rtol: 0.0,
             atol_position: self.tolerance * DISPLACEMENT_SCALE,
             atol_velocity: self.tolerance * VELOCITY_SCALE,
             max_step: f64::INFINITY,
