@@ -123,7 +123,7 @@ impl Case {
     ) -> Result<Vec<Outputs>, CaseError> {
         let mut sim = Simulation::new(self.params, (self.inputs)(0.0), settings, 0.0)?;
         let n = (self.duration * sample_rate).round() as usize;
-        Ok(run_sampled(&mut sim, 1.0 / sample_rate, n, self.inputs)?)
+        run_sampled(&mut sim, 1.0 / sample_rate, n, self.inputs)
     }
 }
 

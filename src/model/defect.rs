@@ -94,14 +94,7 @@ pub struct DefectEvents {
 impl DefectEvents {
     /// Events in the open interval (t0, t1) for ψ(t0) = psi0 \[rad\], rate \[rad/s\],
     /// Z balls and defect angle φ_f \[rad\]. Empty if healthy or not moving.
-    pub fn new(
-        t0: f64,
-        t1: f64,
-        psi0: f64,
-        rate: f64,
-        ball_count: u32,
-        defect_angle: f64,
-    ) -> Self {
+    pub fn new(t0: f64, t1: f64, psi0: f64, rate: f64, ball_count: u32, defect_angle: f64) -> Self {
         let pitch = TAU / f64::from(ball_count);
         let direction = if rate > 0.0 {
             1.0
@@ -260,7 +253,11 @@ mod tests {
         // Reverse rotation gives the mirrored set.
         let back: Vec<f64> = DefectEvents::new(0.0, 0.2, psi0, -rate, z, phi).collect();
         assert!((56..=58).contains(&back.len()));
-        assert!(DefectEvents::new(0.0, 0.2, psi0, 0.0, z, phi).next().is_none());
-        assert!(DefectEvents::new(0.0, 0.2, psi0, rate, z, 0.0).next().is_none());
+        assert!(DefectEvents::new(0.0, 0.2, psi0, 0.0, z, phi)
+            .next()
+            .is_none());
+        assert!(DefectEvents::new(0.0, 0.2, psi0, rate, z, 0.0)
+            .next()
+            .is_none());
     }
 }

@@ -379,7 +379,9 @@ impl SecondOrderSystem<2> for StepSystem<'_> {
         _v: &[f64; 2],
     ) -> (SMatrix<f64, 2, 2>, SMatrix<f64, 2, 2>) {
         let (shaft, cage) = self.angles(t);
-        let (_, kt) = self.model.contact_force_and_tangent(shaft, cage, q[0], q[1]);
+        let (_, kt) = self
+            .model
+            .contact_force_and_tangent(shaft, cage, q[0], q[1]);
         let c = self.model.params().damping;
         (
             -kt * self.inverse_mass,
@@ -457,9 +459,15 @@ mod tests {
             let q = m.static_equilibrium(sa, ca, [fx, fy]).unwrap();
             let f = m.contact_force(sa, ca, q[0], q[1]);
             let r = (f[0] - fx).hypot(f[1] - fy);
-            assert!(r < 1e-9_f64.max(1e-15 * fx.hypot(fy)), "({fx}, {fy}): residual {r:e}");
+            assert!(
+                r < 1e-9_f64.max(1e-15 * fx.hypot(fy)),
+                "({fx}, {fy}): residual {r:e}"
+            );
         }
-        assert_eq!(m.static_equilibrium(0.0, 0.0, [0.0, 0.0]).unwrap(), [0.0, 0.0]);
+        assert_eq!(
+            m.static_equilibrium(0.0, 0.0, [0.0, 0.0]).unwrap(),
+            [0.0, 0.0]
+        );
     }
 
     #[test]

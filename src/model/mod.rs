@@ -9,13 +9,13 @@ pub mod params;
 pub mod simulation;
 pub mod stiffness;
 
+pub use crate::solver::SolverStats;
 pub use kinematics::{characteristic_frequencies, CharacteristicFrequencies};
 pub use params::{rad_per_s_to_rpm, rpm_to_rad_per_s, BearingParams, Inputs};
 pub use simulation::{
-    Outputs, SimulationError, SimulationSettings, Simulation, Snapshot, SolverKind,
+    Outputs, Simulation, SimulationError, SimulationSettings, Snapshot, SolverKind,
 };
 pub use stiffness::contact_stiffness;
-pub use crate::solver::SolverStats;
 
 use thiserror::Error;
 

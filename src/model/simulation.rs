@@ -370,9 +370,8 @@ impl Simulation {
                     }
                     t_a = t_event;
                 }
-                result.and_then(|()| {
-                    dp.integrate(&system, t_a, t_end, &mut self.motion, &mut budget)
-                })
+                result
+                    .and_then(|()| dp.integrate(&system, t_a, t_end, &mut self.motion, &mut budget))
             }
             SolverState::Newmark(nm) => {
                 nm.integrate(&system, self.time, t_end, &mut self.motion, &mut budget)
@@ -388,10 +387,9 @@ impl Simulation {
         self.time = reached;
         result.map_err(|e| {
             SimulationError::Solver(match e {
-                SolverError::TooManySteps { time_reached, .. } => SolverError::TooManySteps {
-                    time_reached,
-                    cap,
-                },
+                SolverError::TooManySteps { time_reached, .. } => {
+                    SolverError::TooManySteps { time_reached, cap }
+                }
                 other => other,
             })
         })

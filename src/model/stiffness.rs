@@ -116,8 +116,16 @@ pub fn hertz_stiffness(params: &BearingParams) -> Result<ContactStiffness, Model
     let ci = inner_curvature(d_mm, params.groove_conformity_inner, gamma);
     let co = outer_curvature(d_mm, params.groove_conformity_outer, gamma);
     for (field, c, f) in [
-        ("groove_conformity_inner", ci, params.groove_conformity_inner),
-        ("groove_conformity_outer", co, params.groove_conformity_outer),
+        (
+            "groove_conformity_inner",
+            ci,
+            params.groove_conformity_inner,
+        ),
+        (
+            "groove_conformity_outer",
+            co,
+            params.groove_conformity_outer,
+        ),
     ] {
         if !(c.sum > 0.0 && c.difference > 0.0 && c.difference < 1.0) {
             return Err(ModelError::OutOfRange {

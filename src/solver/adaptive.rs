@@ -238,7 +238,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
             return Err(SolverError::NonFinite { time_reached: t });
         }
         let mut h = self.memory.next_step;
-        if !(h > 0.0) {
+        if h.is_nan() || h <= 0.0 {
             h = self.initial_step(system, t, &y, &k1, t1 - t0);
         }
         h = h.min(self.settings.max_step);
@@ -303,11 +303,17 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
             let mut sum = 0.0;
             for i in 0..N {
                 let eq = h
-                    * (E1 * k1.q[i] + E3 * k3.q[i] + E4 * k4.q[i] + E5 * k5.q[i]
+                    * (E1 * k1.q[i]
+                        + E3 * k3.q[i]
+                        + E4 * k4.q[i]
+                        + E5 * k5.q[i]
                         + E6 * k6.q[i]
                         + E7 * k7.q[i]);
                 let ev = h
-                    * (E1 * k1.v[i] + E3 * k3.v[i] + E4 * k4.v[i] + E5 * k5.v[i]
+                    * (E1 * k1.v[i]
+                        + E3 * k3.v[i]
+                        + E4 * k4.v[i]
+                        + E5 * k5.v[i]
                         + E6 * k6.v[i]
                         + E7 * k7.v[i]);
                 let (sq, sv) = self.scale(i, &y, &y_new);
@@ -413,7 +419,10 @@ mod tests {
         let (_, s1) = run(1e-6, &osc, 1.0, 1);
         let (_, s2) = run(1e-8, &osc, 1.0, 1);
         let ratio = s2.steps as f64 / s1.steps as f64;
-        assert!((2.0..3.2).contains(&ratio), "step ratio {ratio}: {s1:?} {s2:?}");
+        assert!(
+            (2.0..3.2).contains(&ratio),
+            "step ratio {ratio}: {s1:?} {s2:?}"
+        );
         // FSAL: 6 evaluations per attempted step plus the start-up ones.
         let attempts = s1.steps + s1.rejected;
         assert!(s1.rhs_evaluations <= 6 * attempts + 3, "{s1:?}");

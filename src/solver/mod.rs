@@ -45,13 +45,17 @@ pub struct MotionState<const N: usize> {
 #[derive(Debug, Clone, Copy, PartialEq, Error)]
 pub enum SolverError {
     /// The error controller asked for a step below the smallest representable advance.
-    #[error("step size underflow at t = {time_reached} s (step {step} s cannot meet the tolerance)")]
+    #[error(
+        "step size underflow at t = {time_reached} s (step {step} s cannot meet the tolerance)"
+    )]
     StepSizeUnderflow { time_reached: f64, step: f64 },
     /// The state or acceleration became NaN or infinite.
     #[error("non-finite state at t = {time_reached} s")]
     NonFinite { time_reached: f64 },
     /// Newton iterations of an implicit method did not converge.
-    #[error("Newton iteration did not converge at t = {time_reached} s after {iterations} iterations")]
+    #[error(
+        "Newton iteration did not converge at t = {time_reached} s after {iterations} iterations"
+    )]
     NewtonDiverged { time_reached: f64, iterations: u32 },
     /// The cap on internal steps for one call was reached.
     #[error("more than {cap} internal steps needed; stopped at t = {time_reached} s")]

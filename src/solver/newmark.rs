@@ -203,6 +203,10 @@ mod tests {
         let mut budget = u64::MAX;
         nm.integrate(&osc, 0.0, 0.1, &mut y, &mut budget).unwrap();
         // Newton on a linear residual: the first update is exact, the second confirms it.
-        assert!(nm.stats.newton_iterations <= 2 * nm.stats.steps, "{:?}", nm.stats);
+        assert!(
+            nm.stats.newton_iterations <= 2 * nm.stats.steps,
+            "{:?}",
+            nm.stats
+        );
     }
 }
