@@ -24,11 +24,66 @@ pub struct BearingModel {
     /// instead of calling sin/cos per ball.
     offset_cos: [f64; MAX_BALLS],
     offset_sin: [f64; MAX_BALLS],
+    /// 2π(i−1)/Z \[rad\].
+    offset_angle: [f64; MAX_BALLS],
     /// Angular pitch 2π/Z \[rad\].
     pitch: f64,
     /// Cage speed / shaft speed, (1 − γ)/2 \[-\].
     cage_ratio: f64,
     defect: DefectGeometry,
+}
+
+/// The trigonometry of the ring's angles at one instant: all the per-evaluation angle work.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Orientation {
+    /// cos, sin of ball 1's angle θ_1 = θ_b0 + θ_c.
+    pub ball_cos: f64,
+    /// See `ball_cos`.
+    pub ball_sin: f64,
+    /// cos, sin of the shaft angle θ_s (unbalance direction).
+    pub shaft_cos: f64,
+    /// See `shaft_cos`.
+    pub shaft_sin: f64,
+    /// Δ_1 = (θ_f − θ_1) mod 2π in [0, 2π) \[rad\].
+    pub defect_delta: f64,
+}
+
+/// Taylor coefficients (−1)^k/(2k+1)! of sin, k = 1..=5.
+const SIN_SERIES: [f64; 5] = [
+    -1.0 / 6.0,
+    1.0 / 120.0,
+    -1.0 / 5040.0,
+    1.0 / 362_880.0,
+    -1.0 / 39_916_800.0,
+];
+/// Taylor coefficients (−1)^k/(2k)! of cos, k = 1..=6.
+const COS_SERIES: [f64; 6] = [
+    -1.0 / 2.0,
+    1.0 / 24.0,
+    -1.0 / 720.0,
+    1.0 / 40_320.0,
+    -1.0 / 3_628_800.0,
+    1.0 / 479_001_600.0,
+];
+
+/// Largest angle increment \[rad\] rotated by series rather than recomputed: 15,500 rpm over a
+/// 1/12,000 s step is 0.135 rad.
+const SERIES_LIMIT: f64 = 0.25;
+
+/// (sin φ, cos φ) for |φ| <= SERIES_LIMIT by Taylor series to φ^11 and φ^12 (truncation
+/// < 3e-18): an angle increment within a step, far cheaper than libm's sincos.
+#[inline(always)]
+fn small_angle_sin_cos(phi: f64) -> (f64, f64) {
+    let p2 = phi * phi;
+    let mut sin = SIN_SERIES[4];
+    for k in (0..4).rev() {
+        sin = sin * p2 + SIN_SERIES[k];
+    }
+    let mut cos = COS_SERIES[5];
+    for k in (0..5).rev() {
+        cos = cos * p2 + COS_SERIES[k];
+    }
+    (phi + phi * p2 * sin, 1.0 + p2 * cos)
 }
 
 /// What the balls do at one instant.
@@ -53,8 +108,10 @@ impl BearingModel {
         let pitch = TAU / f64::from(params.ball_count);
         let mut offset_cos = [0.0; MAX_BALLS];
         let mut offset_sin = [0.0; MAX_BALLS];
+        let mut offset_angle = [0.0; MAX_BALLS];
         for i in 0..z {
-            let (s, c) = (pitch * i as f64).sin_cos();
+            offset_angle[i] = pitch * i as f64;
+            let (s, c) = offset_angle[i].sin_cos();
             offset_cos[i] = c;
             offset_sin[i] = s;
         }
@@ -63,6 +120,7 @@ impl BearingModel {
             stiffness,
             offset_cos,
             offset_sin,
+            offset_angle,
             pitch,
             cage_ratio: (1.0 - diameter_ratio(&params)) / 2.0,
             defect: DefectGeometry::new(&params, 0.0),
@@ -107,25 +165,33 @@ impl BearingModel {
         self.params.defect_start_angle + shaft_angle - self.params.ball_start_angle - cage_angle
     }
 
+    /// The trigonometry of the angles (θ_s, θ_c), computed directly.
+    pub fn orientation(&self, shaft_angle: f64, cage_angle: f64) -> Orientation {
+        let (ball_sin, ball_cos) = (self.params.ball_start_angle + cage_angle).sin_cos();
+        let (shaft_sin, shaft_cos) = shaft_angle.sin_cos();
+        Orientation {
+            ball_cos,
+            ball_sin,
+            shaft_cos,
+            shaft_sin,
+            defect_delta: self
+                .defect_to_ball_angle(shaft_angle, cage_angle)
+                .rem_euclid(TAU),
+        }
+    }
+
     /// Calls `f(cos θ_i, sin θ_i, δ_i, H_i)` for every ball; δ_i = x cos θ_i + y sin θ_i − C_r − H_i.
     #[inline(always)]
     fn for_each_ball(
         &self,
-        shaft_angle: f64,
-        cage_angle: f64,
+        o: &Orientation,
         x: f64,
         y: f64,
         mut f: impl FnMut(f64, f64, f64, f64),
     ) {
         let p = &self.params;
-        let (sb, cb) = (p.ball_start_angle + cage_angle).sin_cos();
+        let (sb, cb) = (o.ball_sin, o.ball_cos);
         let healthy = self.defect.is_healthy();
-        let delta_first = if healthy {
-            0.0
-        } else {
-            self.defect_to_ball_angle(shaft_angle, cage_angle)
-                .rem_euclid(TAU)
-        };
         let z = p.ball_count as usize;
         for i in 0..z {
             let c = cb * self.offset_cos[i] - sb * self.offset_sin[i];
@@ -134,7 +200,7 @@ impl BearingModel {
                 0.0
             } else {
                 // Δ_i = (θ_f − θ_i) mod 2π from Δ_1 without another rem_euclid.
-                let mut delta = delta_first - self.pitch * i as f64;
+                let mut delta = o.defect_delta - self.offset_angle[i];
                 if delta < 0.0 {
                     delta += TAU;
                 }
@@ -144,17 +210,62 @@ impl BearingModel {
         }
     }
 
-    /// Total contact force (F_cx, F_cy) \[N\] with the ring at (x, y) \[m\].
-    #[inline]
-    pub fn contact_force(&self, shaft_angle: f64, cage_angle: f64, x: f64, y: f64) -> [f64; 2] {
-        let k = self.stiffness;
-        let (mut fx, mut fy) = (0.0, 0.0);
-        self.for_each_ball(shaft_angle, cage_angle, x, y, |c, s, overlap, _| {
-            if overlap > 0.0 {
-                let q = k * overlap * overlap.sqrt();
-                fx += q * c;
-                fy += q * s;
+    /// Calls `f(i, H_i)` for each ball inside the defect (H_i > 0 or at its edges), found from
+    /// Δ_1 directly instead of testing every ball: ball k0 = ⌊Δ_1/pitch⌋ is the nearest behind
+    /// the leading edge, and balls k0−1, k0−2, ... follow at one pitch each.
+    #[inline(always)]
+    fn for_each_defect_ball(&self, o: &Orientation, mut f: impl FnMut(usize, f64)) {
+        if self.defect.is_healthy() {
+            return;
+        }
+        let z = self.params.ball_count as usize;
+        let nearest = ((o.defect_delta / self.pitch) as usize).min(z - 1);
+        // One more than fit in φ_f, for the ball whose Δ rounds across a lattice point.
+        let candidates = ((self.defect.angle / self.pitch) as usize + 2).min(z);
+        for j in 0..candidates {
+            let i = if j <= nearest {
+                nearest - j
+            } else {
+                nearest + z - j
+            };
+            let mut delta = o.defect_delta - self.offset_angle[i];
+            if delta < 0.0 {
+                delta += TAU;
             }
+            let h = self.defect.excitation(delta);
+            if h > 0.0 {
+                f(i, h);
+            }
+        }
+    }
+
+    /// Total contact force (F_cx, F_cy) \[N\] with the ring at (x, y) \[m\]: the hot path.
+    /// A branch-free healthy sum over all balls, then a correction for the one or two balls
+    /// inside the defect (instead of an angle test per ball).
+    #[inline]
+    pub fn contact_force(&self, o: &Orientation, x: f64, y: f64) -> [f64; 2] {
+        let k = self.stiffness;
+        let clearance = self.params.radial_clearance;
+        let (sb, cb) = (o.ball_sin, o.ball_cos);
+        let z = self.params.ball_count as usize;
+        let (mut fx, mut fy) = (0.0, 0.0);
+        for i in 0..z {
+            let c = cb * self.offset_cos[i] - sb * self.offset_sin[i];
+            let s = sb * self.offset_cos[i] + cb * self.offset_sin[i];
+            let raw = x * c + y * s - clearance;
+            let overlap = if raw > 0.0 { raw } else { 0.0 };
+            let q = k * overlap * overlap.sqrt();
+            fx += q * c;
+            fy += q * s;
+        }
+        self.for_each_defect_ball(o, |i, h| {
+            let c = cb * self.offset_cos[i] - sb * self.offset_sin[i];
+            let s = sb * self.offset_cos[i] + cb * self.offset_sin[i];
+            let healthy = (x * c + y * s - clearance).max(0.0);
+            let faulty = (healthy - h).max(0.0);
+            let dq = k * (faulty * faulty.sqrt() - healthy * healthy.sqrt());
+            fx += dq * c;
+            fy += dq * s;
         });
         [fx, fy]
     }
@@ -163,15 +274,14 @@ impl BearingModel {
     /// cross term).
     pub fn contact_force_and_tangent(
         &self,
-        shaft_angle: f64,
-        cage_angle: f64,
+        o: &Orientation,
         x: f64,
         y: f64,
     ) -> ([f64; 2], Matrix2<f64>) {
         let k = self.stiffness;
         let (mut fx, mut fy) = (0.0, 0.0);
         let (mut kxx, mut kxy, mut kyy) = (0.0, 0.0, 0.0);
-        self.for_each_ball(shaft_angle, cage_angle, x, y, |c, s, overlap, _| {
+        self.for_each_ball(o, x, y, |c, s, overlap, _| {
             if overlap > 0.0 {
                 let root = overlap.sqrt();
                 let q = k * overlap * root;
@@ -187,10 +297,10 @@ impl BearingModel {
     }
 
     /// Everything the outputs report about the balls.
-    pub fn contact_state(&self, shaft_angle: f64, cage_angle: f64, x: f64, y: f64) -> ContactState {
+    pub fn contact_state(&self, o: &Orientation, x: f64, y: f64) -> ContactState {
         let k = self.stiffness;
         let mut out = ContactState::default();
-        self.for_each_ball(shaft_angle, cage_angle, x, y, |c, s, overlap, h| {
+        self.for_each_ball(o, x, y, |c, s, overlap, h| {
             out.defect_excitation = out.defect_excitation.max(h);
             if overlap > 0.0 {
                 let q = k * overlap * overlap.sqrt();
@@ -225,8 +335,9 @@ impl BearingModel {
         let approach = (5.0 * magnitude / (z * self.stiffness)).powf(2.0 / 3.0);
         let reach = self.params.radial_clearance + self.defect.max_depth + approach;
         let mut q = Vector2::new(load[0], load[1]) * (reach / magnitude);
+        let o = self.orientation(shaft_angle, cage_angle);
         let residual = |q: &Vector2<f64>| {
-            let f = self.contact_force(shaft_angle, cage_angle, q.x, q.y);
+            let f = self.contact_force(&o, q.x, q.y);
             Vector2::new(load[0] - f[0], load[1] - f[1])
         };
         let mut r = residual(&q);
@@ -235,7 +346,7 @@ impl BearingModel {
             if r.norm() <= tolerance {
                 return Ok([q.x, q.y]);
             }
-            let (_, kt) = self.contact_force_and_tangent(shaft_angle, cage_angle, q.x, q.y);
+            let (_, kt) = self.contact_force_and_tangent(&o, q.x, q.y);
             // Where few balls touch the tangent is singular along some direction; a small
             // diagonal keeps the step finite and points it outward along the load.
             let regular = 1e-9 * kt.trace() + self.stiffness * 1e-9;
@@ -286,6 +397,8 @@ pub struct StepSystem<'a> {
     /// M e ω² \[N\].
     unbalance: f64,
     inverse_mass: f64,
+    /// Orientation at the step start, rotated by the angle increments at each evaluation.
+    start_orientation: Orientation,
 }
 
 impl<'a> StepSystem<'a> {
@@ -307,6 +420,36 @@ impl<'a> StepSystem<'a> {
             cage_speed: model.cage_speed(inputs.shaft_speed),
             unbalance: p.inner_ring_mass * p.eccentricity * inputs.shaft_speed * inputs.shaft_speed,
             inverse_mass: 1.0 / p.inner_ring_mass,
+            start_orientation: model.orientation(start_shaft_angle, start_cage_angle),
+        }
+    }
+
+    /// Orientation at time t: the start orientation rotated by ω τ and ω_c τ (τ = t − t0),
+    /// by series when the increments are small, else computed afresh.
+    #[inline]
+    pub fn orientation(&self, t: f64) -> Orientation {
+        let tau = t - self.start_time;
+        let shaft_step = self.inputs.shaft_speed * tau;
+        let cage_step = self.cage_speed * tau;
+        if shaft_step.abs() > SERIES_LIMIT || cage_step.abs() > SERIES_LIMIT {
+            let (shaft, cage) = self.angles(t);
+            return self.model.orientation(shaft, cage);
+        }
+        let o = &self.start_orientation;
+        let (sc, cc) = small_angle_sin_cos(cage_step);
+        let (ss, cs) = small_angle_sin_cos(shaft_step);
+        let mut delta = o.defect_delta + (shaft_step - cage_step);
+        if delta >= TAU {
+            delta -= TAU;
+        } else if delta < 0.0 {
+            delta += TAU;
+        }
+        Orientation {
+            ball_cos: o.ball_cos * cc - o.ball_sin * sc,
+            ball_sin: o.ball_sin * cc + o.ball_cos * sc,
+            shaft_cos: o.shaft_cos * cs - o.shaft_sin * ss,
+            shaft_sin: o.shaft_sin * cs + o.shaft_cos * ss,
+            defect_delta: delta,
         }
     }
 
@@ -333,13 +476,12 @@ impl<'a> StepSystem<'a> {
         )
     }
 
-    /// External plus unbalance force \[N\] at shaft angle θ_s.
+    /// External plus unbalance force \[N\].
     #[inline]
-    fn applied_force(&self, shaft_angle: f64) -> [f64; 2] {
-        let (s, c) = shaft_angle.sin_cos();
+    fn applied_force(&self, o: &Orientation) -> [f64; 2] {
         [
-            self.inputs.load_x + self.unbalance * c,
-            self.inputs.load_y + self.unbalance * s,
+            self.inputs.load_x + self.unbalance * o.shaft_cos,
+            self.inputs.load_y + self.unbalance * o.shaft_sin,
         ]
     }
 
@@ -355,10 +497,10 @@ impl<'a> StepSystem<'a> {
 
     /// Acceleration and contact state at time t.
     pub fn evaluate(&self, t: f64, q: &[f64; 2], v: &[f64; 2]) -> ([f64; 2], ContactState) {
-        let (shaft, cage) = self.angles(t);
-        let contact = self.model.contact_state(shaft, cage, q[0], q[1]);
+        let o = self.orientation(t);
+        let contact = self.model.contact_state(&o, q[0], q[1]);
         (
-            self.acceleration_from(self.applied_force(shaft), contact.force, v),
+            self.acceleration_from(self.applied_force(&o), contact.force, v),
             contact,
         )
     }
@@ -367,9 +509,9 @@ impl<'a> StepSystem<'a> {
 impl SecondOrderSystem<2> for StepSystem<'_> {
     #[inline]
     fn acceleration(&self, t: f64, q: &[f64; 2], v: &[f64; 2]) -> [f64; 2] {
-        let (shaft, cage) = self.angles(t);
-        let contact = self.model.contact_force(shaft, cage, q[0], q[1]);
-        self.acceleration_from(self.applied_force(shaft), contact, v)
+        let o = self.orientation(t);
+        let contact = self.model.contact_force(&o, q[0], q[1]);
+        self.acceleration_from(self.applied_force(&o), contact, v)
     }
 
     fn acceleration_jacobian(
@@ -378,10 +520,9 @@ impl SecondOrderSystem<2> for StepSystem<'_> {
         q: &[f64; 2],
         _v: &[f64; 2],
     ) -> (SMatrix<f64, 2, 2>, SMatrix<f64, 2, 2>) {
-        let (shaft, cage) = self.angles(t);
         let (_, kt) = self
             .model
-            .contact_force_and_tangent(shaft, cage, q[0], q[1]);
+            .contact_force_and_tangent(&self.orientation(t), q[0], q[1]);
         let c = self.model.params().damping;
         (
             -kt * self.inverse_mass,
@@ -395,15 +536,66 @@ mod tests {
     use super::*;
 
     #[test]
+    fn rotated_orientation_matches_direct_trigonometry() {
+        let m = BearingModel::new(BearingParams::default(), 1e-3).unwrap();
+        let inputs = Inputs {
+            shaft_speed: 1600.0,
+            ..Inputs::default()
+        };
+        let sys = StepSystem::new(&m, inputs, 0.25, 123.4, 56.7);
+        for tau in [0.0, 1e-6, 8.3e-5, 3e-4, 1e-3] {
+            let rotated = sys.orientation(0.25 + tau);
+            let (shaft, cage) = sys.angles(0.25 + tau);
+            let direct = m.orientation(shaft, cage);
+            for (a, b) in [
+                (rotated.ball_cos, direct.ball_cos),
+                (rotated.ball_sin, direct.ball_sin),
+                (rotated.shaft_cos, direct.shaft_cos),
+                (rotated.shaft_sin, direct.shaft_sin),
+                (rotated.defect_delta, direct.defect_delta),
+            ] {
+                assert!((a - b).abs() < 1e-12, "tau {tau}: {a} vs {b}");
+            }
+        }
+    }
+
+    #[test]
+    fn fast_contact_force_matches_the_per_ball_sum() {
+        for (z, width) in [(9, 0.1778e-3), (9, 5e-3), (64, 7.9e-3), (3, 2e-3)] {
+            let p = BearingParams {
+                ball_count: z,
+                ..Default::default()
+            };
+            let m = BearingModel::new(p, width).unwrap();
+            for k in 0..2000 {
+                let shaft = 0.0137 * k as f64;
+                let o = m.orientation(shaft, 0.4 * shaft);
+                let (x, y) = (30e-6 + 1e-8 * k as f64, -3e-6);
+                let fast = m.contact_force(&o, x, y);
+                let slow = m.contact_state(&o, x, y).force;
+                let scale = 1.0 + slow[0].abs() + slow[1].abs();
+                assert!(
+                    (fast[0] - slow[0]).abs() < 1e-12 * scale,
+                    "{fast:?} {slow:?}"
+                );
+                assert!(
+                    (fast[1] - slow[1]).abs() < 1e-12 * scale,
+                    "{fast:?} {slow:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
     fn hertz_force_is_zero_when_separated() {
         let m = BearingModel::new(BearingParams::default(), 0.0).unwrap();
         // Anywhere inside the clearance circle no ball touches.
         for (x, y) in [(0.0, 0.0), (19.9e-6, 0.0), (0.0, -19.9e-6), (14e-6, 14e-6)] {
-            let s = m.contact_state(0.3, 0.1, x, y);
+            let s = m.contact_state(&m.orientation(0.3, 0.1), x, y);
             assert_eq!(s.force, [0.0, 0.0]);
             assert_eq!(s.loaded_balls, 0);
         }
-        let s = m.contact_state(0.0, 0.0, 25e-6, 0.0);
+        let s = m.contact_state(&m.orientation(0.0, 0.0), 25e-6, 0.0);
         assert!(s.force[0] > 0.0 && s.loaded_balls >= 1);
     }
 
@@ -411,7 +603,7 @@ mod tests {
     fn single_ball_force_is_hertzian() {
         let m = BearingModel::new(BearingParams::default(), 0.0).unwrap();
         // Ball 1 at angle 0; push 5 µm past the clearance along x. Only ball 1 reaches.
-        let s = m.contact_state(0.0, 0.0, 25e-6, 0.0);
+        let s = m.contact_state(&m.orientation(0.0, 0.0), 25e-6, 0.0);
         let expected = m.stiffness() * (5e-6f64).powf(1.5);
         assert_eq!(s.loaded_balls, 1);
         assert!((s.force[0] - expected).abs() < 1e-9 * expected, "{s:?}");
@@ -422,12 +614,13 @@ mod tests {
     fn tangent_stiffness_matches_finite_differences() {
         let m = BearingModel::new(BearingParams::default(), 0.5e-3).unwrap();
         let (x, y, sa, ca) = (31e-6, 7e-6, 0.2, 0.05);
-        let (_, kt) = m.contact_force_and_tangent(sa, ca, x, y);
+        let o = m.orientation(sa, ca);
+        let (_, kt) = m.contact_force_and_tangent(&o, x, y);
         let h = 1e-11;
-        let fxp = m.contact_force(sa, ca, x + h, y);
-        let fxm = m.contact_force(sa, ca, x - h, y);
-        let fyp = m.contact_force(sa, ca, x, y + h);
-        let fym = m.contact_force(sa, ca, x, y - h);
+        let fxp = m.contact_force(&o, x + h, y);
+        let fxm = m.contact_force(&o, x - h, y);
+        let fyp = m.contact_force(&o, x, y + h);
+        let fym = m.contact_force(&o, x, y - h);
         let fd = Matrix2::new(
             (fxp[0] - fxm[0]) / (2.0 * h),
             (fyp[0] - fym[0]) / (2.0 * h),
@@ -443,7 +636,7 @@ mod tests {
         let q = m.static_equilibrium(0.0, 0.0, [300.0, 0.0]).unwrap();
         assert!((q[0] - 2.9021e-5).abs() < 5e-10, "x = {:e}", q[0]);
         assert!(q[1].abs() < 1e-12, "y = {:e}", q[1]);
-        let f = m.contact_force(0.0, 0.0, q[0], q[1]);
+        let f = m.contact_force(&m.orientation(0.0, 0.0), q[0], q[1]);
         assert!((f[0] - 300.0).abs() < 1e-9 && f[1].abs() < 1e-9, "{f:?}");
     }
 
@@ -457,7 +650,7 @@ mod tests {
             (-700.0, 100.0, 5.0, 4.0),
         ] {
             let q = m.static_equilibrium(sa, ca, [fx, fy]).unwrap();
-            let f = m.contact_force(sa, ca, q[0], q[1]);
+            let f = m.contact_force(&m.orientation(sa, ca), q[0], q[1]);
             let r = (f[0] - fx).hypot(f[1] - fy);
             assert!(
                 r < 1e-9_f64.max(1e-15 * fx.hypot(fy)),
@@ -478,8 +671,8 @@ mod tests {
         // Put the middle of the defect under ball 1 (at angle 0): Δ_1 = θ_f − θ_1 = φ_f/2.
         let phi = faulty.defect().angle;
         let shaft = phi / 2.0;
-        let a = healthy.contact_state(shaft, 0.0, 29e-6, 0.0);
-        let b = faulty.contact_state(shaft, 0.0, 29e-6, 0.0);
+        let a = healthy.contact_state(&healthy.orientation(shaft, 0.0), 29e-6, 0.0);
+        let b = faulty.contact_state(&faulty.orientation(shaft, 0.0), 29e-6, 0.0);
         assert!((b.defect_excitation - faulty.defect().max_depth).abs() < 1e-15);
         assert!(b.force[0] < a.force[0]);
     }

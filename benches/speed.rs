@@ -1,0 +1,77 @@
+//! Speed figures of issue 5 (a benchmark that prints, not a timed test):
+//! `cargo bench --bench speed`. Each figure is the best of several runs of 1 simulated second
+//! at 12 kHz output, with the solver's counters and the accuracy against a tolerance-1e-10 run.
+
+use std::time::Instant;
+
+use bearing::model::cases::{relative_acceleration_error, run_sampled, CWRU_SAMPLE_RATE};
+use bearing::model::{
+    rpm_to_rad_per_s, BearingParams, Inputs, Outputs, Simulation, SimulationSettings, SolverStats,
+};
+
+const REPEATS: usize = 7;
+
+fn simulate(inputs: Inputs, tolerance: f64) -> (Vec<Outputs>, SolverStats, f64) {
+    let mut best = f64::INFINITY;
+    let mut result = None;
+    for _ in 0..REPEATS {
+        let start = Instant::now();
+        let mut sim = Simulation::new(
+            BearingParams::default(),
+            inputs,
+            SimulationSettings {
+                tolerance,
+                ..Default::default()
+            },
+            0.0,
+        )
+        .expect("valid case");
+        let out = run_sampled(&mut sim, 1.0 / CWRU_SAMPLE_RATE, 12_000, |_| inputs)
+            .expect("run completes");
+        best = best.min(start.elapsed().as_secs_f64());
+        result = Some((out, sim.solver_stats()));
+        if tolerance < 1e-9 {
+            break;
+        }
+    }
+    let (out, stats) = result.expect("at least one run");
+    (out, stats, best)
+}
+
+fn report(name: &str, inputs: Inputs, target_ms: f64) {
+    let (reference, _, _) = simulate(inputs, 1e-10);
+    let (out, stats, seconds) = simulate(inputs, SimulationSettings::default().tolerance);
+    let error = relative_acceleration_error(&out, &reference);
+    let ms = seconds * 1e3;
+    println!(
+        "{name}: {ms:.2} ms per simulated second ({:.0}x real time; target <= {target_ms} ms: {}), \
+         {} steps, {} rejected, {} rhs evaluations ({:.1} ns each), ax error {error:.2e} of max|ax|",
+        1e3 / ms,
+        if ms <= target_ms { "met" } else { "MISSED" },
+        stats.steps,
+        stats.rejected,
+        stats.rhs_evaluations,
+        seconds * 1e9 / stats.rhs_evaluations as f64,
+    );
+}
+
+fn main() {
+    println!(
+        "bearing speed benchmark, {} cores available, one core used",
+        std::thread::available_parallelism().map_or(1, |n| n.get())
+    );
+    report(
+        "native case 1 (1797 rpm, 300 N, W = 0.1778 mm)",
+        Inputs::default(),
+        5.0,
+    );
+    report(
+        "native hard case (15,500 rpm, 300 N, W = 2 mm)",
+        Inputs {
+            shaft_speed: rpm_to_rad_per_s(15_500.0),
+            defect_width: 2e-3,
+            ..Inputs::default()
+        },
+        50.0,
+    );
+}
