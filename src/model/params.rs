@@ -123,6 +123,16 @@ impl BearingParams {
             });
         }
         positive("bore_diameter", self.bore_diameter)?;
+        let raceway = self.pitch_diameter - self.ball_diameter;
+        if self.bore_diameter >= raceway {
+            return Err(ModelError::OutOfRange {
+                field: "bore_diameter",
+                value: self.bore_diameter,
+                limit: format!(
+                    "must be < pitch_diameter - ball_diameter = {raceway} (the inner raceway)"
+                ),
+            });
+        }
         finite("contact_angle", self.contact_angle)?;
         if !(0.0..std::f64::consts::FRAC_PI_2).contains(&self.contact_angle) {
             return Err(ModelError::OutOfRange {
