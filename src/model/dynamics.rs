@@ -247,27 +247,29 @@ impl BearingModel {
         let k = self.stiffness;
         let clearance = self.params.radial_clearance;
         let (sb, cb) = (o.ball_sin, o.ball_cos);
+        // Work in the cage frame (ball 1 along its first axis): the ring displacement is
+        // rotated once, so each ball costs a dot product with its fixed offset direction, and
+        // the force is rotated back once at the end.
+        let along = x * cb + y * sb;
+        let across = y * cb - x * sb;
         let z = self.params.ball_count as usize;
-        let (mut fx, mut fy) = (0.0, 0.0);
-        for i in 0..z {
-            let c = cb * self.offset_cos[i] - sb * self.offset_sin[i];
-            let s = sb * self.offset_cos[i] + cb * self.offset_sin[i];
-            let raw = x * c + y * s - clearance;
+        let (mut f_along, mut f_across) = (0.0, 0.0);
+        for (oc, os) in self.offset_cos[..z].iter().zip(&self.offset_sin[..z]) {
+            let raw = along * oc + across * os - clearance;
             let overlap = if raw > 0.0 { raw } else { 0.0 };
             let q = k * overlap * overlap.sqrt();
-            fx += q * c;
-            fy += q * s;
+            f_along += q * oc;
+            f_across += q * os;
         }
         self.for_each_defect_ball(o, |i, h| {
-            let c = cb * self.offset_cos[i] - sb * self.offset_sin[i];
-            let s = sb * self.offset_cos[i] + cb * self.offset_sin[i];
-            let healthy = (x * c + y * s - clearance).max(0.0);
+            let (oc, os) = (self.offset_cos[i], self.offset_sin[i]);
+            let healthy = (along * oc + across * os - clearance).max(0.0);
             let faulty = (healthy - h).max(0.0);
             let dq = k * (faulty * faulty.sqrt() - healthy * healthy.sqrt());
-            fx += dq * c;
-            fy += dq * s;
+            f_along += dq * oc;
+            f_across += dq * os;
         });
-        [fx, fy]
+        [cb * f_along - sb * f_across, sb * f_along + cb * f_across]
     }
 
     /// Contact force and its tangent stiffness ∂F_c/∂(x, y) \[N/m\] (paper eq. 12 with the
