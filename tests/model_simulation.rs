@@ -286,6 +286,20 @@ proptest! {
     }
 
     #[test]
+    fn equilibrium_over_eleven_decades_of_load(
+        log_load in -6.0f64..5.0, direction in 0.0f64..std::f64::consts::TAU,
+        ball_start in 0.0f64..1.0, balls in 3u32..=64,
+    ) {
+        let load = 10f64.powf(log_load);
+        let params = BearingParams { ball_count: balls, ball_start_angle: ball_start, ..Default::default() };
+        let inputs = Inputs { load_x: load * direction.cos(), load_y: load * direction.sin(), ..Default::default() };
+        let sim = Simulation::new(params, inputs, SimulationSettings::default(), 0.0).unwrap();
+        let o = sim.outputs();
+        let residual = (o.contact_force_x - inputs.load_x).hypot(o.contact_force_y - inputs.load_y);
+        prop_assert!(residual < 1e-9_f64.max(1e-14 * load), "load {load}: residual {residual:e} N");
+    }
+
+    #[test]
     fn defect_excitation_never_exceeds_its_depth(t in 0.0f64..0.05, width in 0.0f64..7.9e-3) {
         let inputs = Inputs { defect_width: width, ..Default::default() };
         let mut sim = Simulation::new(BearingParams::default(), inputs, SimulationSettings::default(), 0.0).unwrap();
@@ -293,5 +307,29 @@ proptest! {
         let o = sim.outputs();
         prop_assert!(o.defect_excitation >= 0.0);
         prop_assert!(o.defect_excitation <= sim.model().defect().max_depth * (1.0 + 1e-12));
+    }
+}
+
+#[test]
+fn equilibrium_for_tiny_and_huge_loads() {
+    for load in [1e-6, 1e-3, 0.1, 1e5] {
+        let inputs = Inputs {
+            load_x: load * 0.6,
+            load_y: -load * 0.8,
+            ..Inputs::default()
+        };
+        let sim = Simulation::new(
+            BearingParams::default(),
+            inputs,
+            SimulationSettings::default(),
+            0.0,
+        )
+        .unwrap_or_else(|e| panic!("load {load}: {e}"));
+        let o = sim.outputs();
+        let residual = (o.contact_force_x - inputs.load_x).hypot(o.contact_force_y - inputs.load_y);
+        assert!(
+            residual < 1e-9_f64.max(1e-14 * load),
+            "load {load}: residual {residual:e}"
+        );
     }
 }

@@ -335,12 +335,36 @@ impl BearingModel {
         // Stribeck's estimate of the heaviest ball load, Q_max ≈ 5 F / Z, as a start.
         let z = f64::from(self.params.ball_count);
         let approach = (5.0 * magnitude / (z * self.stiffness)).powf(2.0 / 3.0);
-        let reach = self.params.radial_clearance + self.defect.max_depth + approach;
-        let mut q = Vector2::new(load[0], load[1]) * (reach / magnitude);
         let o = self.orientation(shaft_angle, cage_angle);
+        // Start past the distance at which the ring, moving along the load, first touches a
+        // ball: inside it the force is zero and the tangent gives Newton nothing to work with.
+        let (ux, uy) = (load[0] / magnitude, load[1] / magnitude);
+        let mut first_contact = f64::INFINITY;
+        self.for_each_ball(&o, ux, uy, |_, _, projection_minus_clearance, _| {
+            let projection = projection_minus_clearance + self.params.radial_clearance;
+            if projection > 1e-6 {
+                first_contact = first_contact.min(self.params.radial_clearance / projection);
+            }
+        });
+        if !first_contact.is_finite() {
+            first_contact = self.params.radial_clearance;
+        }
+        let mut q = Vector2::new(ux, uy) * (first_contact + approach);
         let residual = |q: &Vector2<f64>| {
             let f = self.contact_force(&o, q.x, q.y);
             Vector2::new(load[0] - f[0], load[1] - f[1])
+        };
+        // Potential energy U(q) = Σ (2/5) K δ_i^(5/2) − F·q: convex, its minimum is the
+        // equilibrium, and it decreases along the load even where no ball touches yet.
+        let k = self.stiffness;
+        let energy = |q: &Vector2<f64>| {
+            let mut u = -(load[0] * q.x + load[1] * q.y);
+            self.for_each_ball(&o, q.x, q.y, |_, _, overlap, _| {
+                if overlap > 0.0 {
+                    u += 0.4 * k * overlap * overlap * overlap.sqrt();
+                }
+            });
+            u
         };
         let mut r = residual(&q);
         let tolerance = 1e-9_f64.max(4.0 * f64::EPSILON * magnitude);
@@ -349,27 +373,36 @@ impl BearingModel {
                 return Ok([q.x, q.y]);
             }
             let (_, kt) = self.contact_force_and_tangent(&o, q.x, q.y);
-            // Where few balls touch the tangent is singular along some direction; a small
-            // diagonal keeps the step finite and points it outward along the load.
-            let regular = 1e-9 * kt.trace() + self.stiffness * 1e-9;
+            // A small diagonal keeps the step finite where the tangent is singular (one ball
+            // or none in contact); near the solution it is negligible and Newton is quadratic.
+            let regular = 1e-9 * kt.trace() + 1e-3;
             let step = (kt + Matrix2::identity() * regular)
                 .lu()
                 .solve(&r)
                 .ok_or_else(|| fail("singular tangent stiffness".into()))?;
-            let mut lambda = 1.0;
-            let mut accepted = false;
-            for _ in 0..60 {
+            let full = q + step;
+            let r_full = residual(&full);
+            if r_full.norm() < r.norm() {
+                q = full;
+                r = r_full;
+                continue;
+            }
+            // Backtrack on the energy (Armijo): the step is a descent direction of U.
+            let u0 = energy(&q);
+            let slope = -r.dot(&step);
+            let mut lambda = 0.5;
+            let mut moved = false;
+            for _ in 0..120 {
                 let trial = q + step * lambda;
-                let rt = residual(&trial);
-                if rt.norm() < r.norm() {
+                if energy(&trial) <= u0 + 1e-4 * lambda * slope {
                     q = trial;
-                    r = rt;
-                    accepted = true;
+                    r = residual(&q);
+                    moved = true;
                     break;
                 }
                 lambda *= 0.5;
             }
-            if !accepted {
+            if !moved {
                 break;
             }
         }
