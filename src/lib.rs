@@ -5,4 +5,5 @@
 //! knowledge), [`signal`] (statistics and spectra, feature `signal`), [`fmi2`] (the C ABI; the
 //! only place with `unsafe`).
 
+pub mod fmi2;
 pub mod model;

@@ -119,10 +119,7 @@ impl BearingParams {
             return Err(ModelError::OutOfRange {
                 field: "ball_diameter",
                 value: self.ball_diameter,
-                limit: format!(
-                    "must be < pitch_diameter = {}",
-                    self.pitch_diameter
-                ),
+                limit: format!("must be < pitch_diameter = {}", self.pitch_diameter),
             });
         }
         positive("bore_diameter", self.bore_diameter)?;
@@ -148,7 +145,10 @@ impl BearingParams {
                 });
             }
         }
-        non_negative("contact_stiffness_override", self.contact_stiffness_override)?;
+        non_negative(
+            "contact_stiffness_override",
+            self.contact_stiffness_override,
+        )?;
         positive("inner_ring_mass", self.inner_ring_mass)?;
         non_negative("damping", self.damping)?;
         non_negative("eccentricity", self.eccentricity)?;
@@ -197,10 +197,7 @@ impl Inputs {
             return Err(ModelError::OutOfRange {
                 field: "defect_width",
                 value: self.defect_width,
-                limit: format!(
-                    "must be in [0, ball_diameter = {})",
-                    params.ball_diameter
-                ),
+                limit: format!("must be in [0, ball_diameter = {})", params.ball_diameter),
             });
         }
         Ok(())

@@ -1,0 +1,58 @@
+//! The log categories every FMU built from this glue declares in modelDescription.xml.
+//!
+//! This file has no dependencies: build.rs includes it (`#[path]`) to write the XML's
+//! `<LogCategories>`, and the glue uses it to filter messages, so the two cannot drift apart.
+
+/// One declared log category: its name in modelDescription.xml and fmi2SetDebugLogging, and the
+/// text a tool shows for it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct LogCategory {
+    /// Name as declared and as passed to the logger callback.
+    pub name: &'static str,
+    /// What the category reports.
+    pub description: &'static str,
+}
+
+/// Lifecycle events: instantiation, initialization, termination, reset, FMU state handling.
+pub const LOG_EVENTS: LogCategory = LogCategory {
+    name: "logEvents",
+    description:
+        "Lifecycle events: instantiate, initialize, terminate, reset, FMU state save and restore",
+};
+/// Every FMI call with its arguments (verbose).
+pub const LOG_CALLS: LogCategory = LogCategory {
+    name: "logCalls",
+    description: "Every FMI function call with its arguments (verbose)",
+};
+/// Calls that returned fmi2Warning.
+pub const LOG_STATUS_WARNING: LogCategory = LogCategory {
+    name: "logStatusWarning",
+    description: "Calls that returned fmi2Warning, with the reason",
+};
+/// Calls that returned fmi2Discard (a step the solver could not complete).
+pub const LOG_STATUS_DISCARD: LogCategory = LogCategory {
+    name: "logStatusDiscard",
+    description:
+        "Calls that returned fmi2Discard (a step the solver could not complete), with the reason",
+};
+/// Calls that returned fmi2Error: the function, the variable and the value.
+pub const LOG_STATUS_ERROR: LogCategory = LogCategory {
+    name: "logStatusError",
+    description:
+        "Calls that returned fmi2Error: the function, the variable and the value that was refused",
+};
+/// Calls that returned fmi2Fatal.
+pub const LOG_STATUS_FATAL: LogCategory = LogCategory {
+    name: "logStatusFatal",
+    description: "Calls that returned fmi2Fatal",
+};
+
+/// All categories, in the order of modelDescription.xml.
+pub const LOG_CATEGORIES: [LogCategory; 6] = [
+    LOG_EVENTS,
+    LOG_CALLS,
+    LOG_STATUS_WARNING,
+    LOG_STATUS_DISCARD,
+    LOG_STATUS_ERROR,
+    LOG_STATUS_FATAL,
+];

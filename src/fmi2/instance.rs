@@ -1,0 +1,487 @@
+//! One FMU instance in safe Rust: the lifecycle, the checks, time keeping and the calls into the
+//! model. The C layer (api.rs) turns pointers into slices, guards against panics and maps a
+//! [`Fault`] to fmi2Error plus the error state.
+
+use serde::{Deserialize, Serialize};
+
+use super::categories::{LOG_CALLS, LOG_EVENTS, LOG_STATUS_DISCARD, LOG_STATUS_WARNING};
+use super::error::Fault;
+use super::logging::Logger;
+use super::machine::{Call, MachineState};
+use super::model::{Experiment, FmuModel};
+use super::types::{fmi2Status, fmi2ValueReference};
+use super::variable::{Causality, Kind, Variable};
+
+/// Tag at the start of every instance, to refuse a pointer that is not one (best effort: a
+/// dangling pointer cannot be detected).
+pub const INSTANCE_MAGIC: u64 = u64::from_le_bytes(*b"FMI2INST");
+
+/// Largest |currentCommunicationPoint − time| fmi2DoStep accepts \[s\]: a millionth of the step,
+/// plus a few ulps of the time for hosts that accumulate t += h.
+pub fn communication_tolerance(time: f64, step: f64) -> f64 {
+    1e-6 * step.abs() + 16.0 * f64::EPSILON * time.abs().max(1.0)
+}
+
+/// Steps of equal size are placed at origin + n·step, so that time does not drift by summing
+/// rounded steps.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct StepGrid {
+    /// Time \[s\] where steps of this size began.
+    pub origin: f64,
+    /// Step size \[s\].
+    pub step: f64,
+    /// Steps taken on this grid; the instance's time is origin + count·step.
+    pub count: u64,
+}
+
+/// Everything an FMU state saves: the lifecycle state, the model and the time keeping.
+#[derive(Clone, Debug)]
+pub struct Core<M> {
+    /// Where the instance is in the state machine.
+    pub state: MachineState,
+    /// The model's values.
+    pub model: M,
+    /// fmi2SetupExperiment's arguments.
+    pub experiment: Experiment,
+    /// Current communication time \[s\].
+    pub time: f64,
+    /// The grid of the current run of equal steps.
+    pub grid: Option<StepGrid>,
+    /// Calculated values need [`FmuModel::calculate_values`] before they are read.
+    pub dirty: bool,
+    /// fmi2Terminated status: the model asks to end the simulation (after a failed step).
+    pub terminated: bool,
+    /// fmi2LastSuccessfulTime status \[s\].
+    pub last_successful_time: f64,
+}
+
+impl<M: FmuModel> Core<M> {
+    /// The core right after fmi2Instantiate or fmi2Reset.
+    pub fn new() -> Core<M> {
+        Core {
+            state: MachineState::Instantiated,
+            model: M::with_start_values(),
+            experiment: Experiment::default(),
+            time: 0.0,
+            grid: None,
+            dirty: true,
+            terminated: false,
+            last_successful_time: 0.0,
+        }
+    }
+}
+
+impl<M: FmuModel> Default for Core<M> {
+    fn default() -> Self {
+        Core::new()
+    }
+}
+
+/// One instance: what the host's fmi2Component points to.
+pub struct Instance<M: FmuModel> {
+    magic: u64,
+    /// The host's logger and the debug-logging settings (not part of an FMU state).
+    pub logger: Logger,
+    /// Values, lifecycle state and time.
+    pub core: Core<M>,
+}
+
+impl<M: FmuModel> Instance<M> {
+    /// A new instance in state instantiated, holding the start values.
+    pub fn new(logger: Logger) -> Instance<M> {
+        Instance {
+            magic: INSTANCE_MAGIC,
+            logger,
+            core: Core::new(),
+        }
+    }
+
+    /// Whether the tag is intact.
+    pub fn magic_ok(&self) -> bool {
+        self.magic == INSTANCE_MAGIC
+    }
+
+    /// Clears the tag before the memory is freed, so a second fmi2FreeInstance is refused
+    /// while the allocator has not reused it.
+    pub fn clear_magic(&mut self) {
+        self.magic = 0;
+    }
+
+    /// Refuses a call the state machine does not allow now.
+    pub fn check_state(&self, call: Call) -> Result<(), Fault> {
+        if call.allowed_in(self.core.state) {
+            Ok(())
+        } else {
+            Err(Fault::illegal_call(call, self.core.state))
+        }
+    }
+
+    /// A debug message in category logCalls, formatted only if that category is on.
+    pub fn log_call(&self, call: Call, arguments: impl FnOnce() -> String) {
+        if self.logger.enabled(LOG_CALLS) {
+            self.logger.log(
+                fmi2Status::fmi2OK,
+                LOG_CALLS,
+                &format!("{}({})", call.name(), arguments()),
+            );
+        }
+    }
+
+    fn event(&self, call: Call, message: &str) {
+        self.logger.log(
+            fmi2Status::fmi2OK,
+            LOG_EVENTS,
+            &format!("{}: {message}", call.name()),
+        );
+    }
+
+    /// fmi2SetDebugLogging.
+    pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[&str]) -> fmi2Status {
+        let unknown = self.logger.set_debug_logging(logging_on, categories);
+        if unknown.is_empty() {
+            return fmi2Status::fmi2OK;
+        }
+        let known: Vec<&str> = super::categories::LOG_CATEGORIES
+            .iter()
+            .map(|c| c.name)
+            .collect();
+        self.logger.log(
+            fmi2Status::fmi2Warning,
+            LOG_STATUS_WARNING,
+            &format!(
+                "{}: unknown log categories {:?} ignored; this FMU declares {:?}",
+                Call::SetDebugLogging.name(),
+                unknown,
+                known
+            ),
+        );
+        fmi2Status::fmi2Warning
+    }
+
+    /// fmi2SetupExperiment.
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start_time: f64,
+        stop_time: Option<f64>,
+    ) -> Result<fmi2Status, Fault> {
+        if let Some(tol) = tolerance {
+            if !(tol.is_finite() && tol > 0.0 && tol < 1.0) {
+                return Err(Fault::invalid(
+                    "tolerance",
+                    tol,
+                    "a relative tolerance must be in (0, 1)",
+                ));
+            }
+        }
+        if !start_time.is_finite() {
+            return Err(Fault::invalid("startTime", start_time, "must be finite"));
+        }
+        if let Some(stop) = stop_time {
+            if !(stop.is_finite() && stop >= start_time) {
+                return Err(Fault::invalid(
+                    "stopTime",
+                    stop,
+                    format!("must be finite and >= startTime = {start_time}"),
+                ));
+            }
+        }
+        self.core.experiment = Experiment {
+            start_time,
+            tolerance,
+            stop_time,
+        };
+        self.core.time = start_time;
+        self.core.last_successful_time = start_time;
+        self.core.dirty = true;
+        Ok(fmi2Status::fmi2OK)
+    }
+
+    /// fmi2EnterInitializationMode.
+    pub fn enter_initialization_mode(&mut self) -> Result<fmi2Status, Fault> {
+        self.core.state = MachineState::InitializationMode;
+        self.core.dirty = true;
+        Ok(fmi2Status::fmi2OK)
+    }
+
+    /// fmi2ExitInitializationMode: the model builds its start state.
+    pub fn exit_initialization_mode(&mut self) -> Result<fmi2Status, Fault> {
+        let experiment = self.core.experiment;
+        self.core
+            .model
+            .exit_initialization_mode(&experiment)
+            .map_err(|e| Fault::Model(e.0))?;
+        let core = &mut self.core;
+        core.state = MachineState::StepComplete;
+        core.time = experiment.start_time;
+        core.last_successful_time = experiment.start_time;
+        core.grid = None;
+        core.terminated = false;
+        core.dirty = true;
+        self.event(
+            Call::ExitInitializationMode,
+            &format!(
+                "initialized at t = {} s (tolerance {}, stop time {})",
+                experiment.start_time,
+                experiment
+                    .tolerance
+                    .map_or("model default".into(), |t| t.to_string()),
+                experiment
+                    .stop_time
+                    .map_or("none".into(), |t| format!("{t} s"))
+            ),
+        );
+        Ok(fmi2Status::fmi2OK)
+    }
+
+    /// fmi2Terminate.
+    pub fn terminate(&mut self) -> Result<fmi2Status, Fault> {
+        self.core.state = MachineState::Terminated;
+        self.event(
+            Call::Terminate,
+            &format!("terminated at t = {} s", self.core.time),
+        );
+        Ok(fmi2Status::fmi2OK)
+    }
+
+    /// fmi2Reset: back to instantiated with the start values (logging settings are kept).
+    pub fn reset(&mut self) -> Result<fmi2Status, Fault> {
+        self.core = Core::new();
+        self.event(Call::Reset, "reset to the start values");
+        Ok(fmi2Status::fmi2OK)
+    }
+
+    fn ensure_calculated(&mut self, variables: &[&'static Variable]) -> Result<(), Fault> {
+        let needs = variables.iter().any(|v| {
+            matches!(
+                v.causality,
+                Causality::Output | Causality::CalculatedParameter
+            )
+        });
+        if needs && self.core.dirty {
+            let experiment = self.core.experiment;
+            self.core
+                .model
+                .calculate_values(&experiment)
+                .map_err(|e| Fault::Model(e.0))?;
+            self.core.dirty = false;
+        }
+        Ok(())
+    }
+
+    fn lookup_all(vrs: &[fmi2ValueReference], kind: Kind) -> Result<Vec<&'static Variable>, Fault> {
+        vrs.iter().map(|vr| M::info().lookup(*vr, kind)).collect()
+    }
+
+    /// fmi2GetReal.
+    pub fn get_real(
+        &mut self,
+        vrs: &[fmi2ValueReference],
+        values: &mut [f64],
+    ) -> Result<fmi2Status, Fault> {
+        let variables = Self::lookup_all(vrs, Kind::Real)?;
+        self.ensure_calculated(&variables)?;
+        for (v, out) in variables.iter().zip(values.iter_mut()) {
+            *out = self
+                .core
+                .model
+                .get_real(v.value_reference)
+                .map_err(|e| Fault::Model(e.0))?;
+        }
+        Ok(fmi2Status::fmi2OK)
+    }
+
+    /// fmi2GetInteger.
+    pub fn get_integer(
+        &mut self,
+        vrs: &[fmi2ValueReference],
+        values: &mut [i32],
+    ) -> Result<fmi2Status, Fault> {
+        let variables = Self::lookup_all(vrs, Kind::Integer)?;
+        self.ensure_calculated(&variables)?;
+        for (v, out) in variables.iter().zip(values.iter_mut()) {
+            *out = self
+                .core
+                .model
+                .get_integer(v.value_reference)
+                .map_err(|e| Fault::Model(e.0))?;
+        }
+        Ok(fmi2Status::fmi2OK)
+    }
+
+    /// fmi2GetBoolean (fmi2True = 1, fmi2False = 0).
+    pub fn get_boolean(
+        &mut self,
+        vrs: &[fmi2ValueReference],
+        values: &mut [i32],
+    ) -> Result<fmi2Status, Fault> {
+        let variables = Self::lookup_all(vrs, Kind::Boolean)?;
+        self.ensure_calculated(&variables)?;
+        for (v, out) in variables.iter().zip(values.iter_mut()) {
+            let b = self
+                .core
+                .model
+                .get_boolean(v.value_reference)
+                .map_err(|e| Fault::Model(e.0))?;
+            *out = i32::from(b);
+        }
+        Ok(fmi2Status::fmi2OK)
+    }
+
+    /// Applies checked values: a single value directly (a model's set is atomic), several on a
+    /// copy that replaces the model only when all were accepted, so a refusal changes nothing.
+    fn apply<T: Copy>(
+        &mut self,
+        variables: &[&'static Variable],
+        values: &[T],
+        set: impl Fn(&mut M, fmi2ValueReference, T) -> Result<(), super::model::ModelFault>,
+    ) -> Result<(), Fault> {
+        if let ([v], [x]) = (variables, values) {
+            set(&mut self.core.model, v.value_reference, *x).map_err(|e| Fault::Model(e.0))?;
+        } else {
+            let mut trial = self.core.model.clone();
+            for (v, x) in variables.iter().zip(values) {
+                set(&mut trial, v.value_reference, *x).map_err(|e| Fault::Model(e.0))?;
+            }
+            self.core.model = trial;
+        }
+        self.core.dirty = true;
+        Ok(())
+    }
+
+    fn settable(
+        &self,
+        vrs: &[fmi2ValueReference],
+        kind: Kind,
+    ) -> Result<Vec<&'static Variable>, Fault> {
+        let variables = Self::lookup_all(vrs, kind)?;
+        for v in &variables {
+            v.check_settable(self.core.state)?;
+        }
+        Ok(variables)
+    }
+
+    /// fmi2SetReal.
+    pub fn set_real(
+        &mut self,
+        vrs: &[fmi2ValueReference],
+        values: &[f64],
+    ) -> Result<fmi2Status, Fault> {
+        let variables = self.settable(vrs, Kind::Real)?;
+        for (v, x) in variables.iter().zip(values) {
+            #[cfg(feature = "panic-test")]
+            if *x == super::PANIC_TEST_VALUE {
+                panic!(
+                    "panic-test: {} = {x} provoked a panic inside fmi2SetReal",
+                    v.name
+                );
+            }
+            v.check_real(*x)?;
+        }
+        self.apply(&variables, values, M::set_real)?;
+        Ok(fmi2Status::fmi2OK)
+    }
+
+    /// fmi2SetInteger.
+    pub fn set_integer(
+        &mut self,
+        vrs: &[fmi2ValueReference],
+        values: &[i32],
+    ) -> Result<fmi2Status, Fault> {
+        let variables = self.settable(vrs, Kind::Integer)?;
+        for (v, x) in variables.iter().zip(values) {
+            v.check_integer(*x)?;
+        }
+        self.apply(&variables, values, M::set_integer)?;
+        Ok(fmi2Status::fmi2OK)
+    }
+
+    /// fmi2SetBoolean (any non-zero value is true, as in C).
+    pub fn set_boolean(
+        &mut self,
+        vrs: &[fmi2ValueReference],
+        values: &[i32],
+    ) -> Result<fmi2Status, Fault> {
+        let variables = self.settable(vrs, Kind::Boolean)?;
+        let booleans: Vec<bool> = values.iter().map(|b| *b != 0).collect();
+        self.apply(&variables, &booleans, M::set_boolean)?;
+        Ok(fmi2Status::fmi2OK)
+    }
+
+    /// fmi2DoStep: integrates exactly to the end of the step, or reports fmi2Discard.
+    pub fn do_step(&mut self, current: f64, step: f64) -> Result<fmi2Status, Fault> {
+        if !(step.is_finite() && step > 0.0) {
+            return Err(Fault::invalid(
+                "communicationStepSize",
+                step,
+                "must be finite and > 0",
+            ));
+        }
+        let time = self.core.time;
+        let tolerance = communication_tolerance(time, step);
+        let difference = (current - time).abs();
+        if !(difference <= tolerance) {
+            return Err(Fault::CommunicationPoint {
+                given: current,
+                expected: time,
+                difference,
+                tolerance,
+            });
+        }
+        let grid = match self.core.grid {
+            Some(g) if (step - g.step).abs() <= 1e-9 * g.step => StepGrid {
+                count: g.count + 1,
+                ..g
+            },
+            _ => StepGrid {
+                origin: time,
+                step,
+                count: 1,
+            },
+        };
+        let end = grid.origin + grid.count as f64 * grid.step;
+        if let Some(stop) = self.core.experiment.stop_time {
+            if end > stop + communication_tolerance(stop, step) {
+                return Err(Fault::PastStopTime {
+                    from: time,
+                    step,
+                    end,
+                    stop,
+                });
+            }
+        }
+        #[cfg(feature = "panic-test")]
+        if step == super::PANIC_TEST_VALUE.abs() {
+            panic!("panic-test: communicationStepSize = {step} provoked a panic inside fmi2DoStep");
+        }
+        let result = self.core.model.do_step(end);
+        let core = &mut self.core;
+        core.dirty = true;
+        match result {
+            Ok(()) => {
+                core.time = end;
+                core.grid = Some(grid);
+                core.last_successful_time = end;
+                Ok(fmi2Status::fmi2OK)
+            }
+            Err(failure) => {
+                core.time = failure.time_reached;
+                core.grid = None;
+                core.last_successful_time = failure.time_reached;
+                core.terminated = true;
+                core.state = MachineState::StepFailed;
+                self.logger.log(
+                    fmi2Status::fmi2Discard,
+                    LOG_STATUS_DISCARD,
+                    &format!(
+                        "{}: step from {time} s to {end} s not completed, stopped at {} s: {}",
+                        Call::DoStep.name(),
+                        failure.time_reached,
+                        failure.message
+                    ),
+                );
+                Ok(fmi2Status::fmi2Discard)
+            }
+        }
+    }
+}
