@@ -137,7 +137,7 @@ impl BearingParams {
             ("groove_conformity_outer", self.groove_conformity_outer),
         ] {
             // f <= 0.5 means a groove tighter than the ball: no Hertz contact ellipse.
-            if !(finite(field, f)? > 0.5) {
+            if finite(field, f)? <= 0.5 {
                 return Err(ModelError::OutOfRange {
                     field,
                     value: f,
