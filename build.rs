@@ -266,11 +266,11 @@ fn check(spec: &Spec) -> Vec<Option<Start>> {
         if let Some(s) = start_value {
             assert!(s.is_finite(), "variable {n}: start {s} is not finite");
             assert!(
-                v.min.is_none_or(|lo| s >= lo),
+                !v.min.is_some_and(|lo| s < lo),
                 "variable {n}: start {s} below min"
             );
             assert!(
-                v.max.is_none_or(|hi| s <= hi),
+                !v.max.is_some_and(|hi| s > hi),
                 "variable {n}: start {s} above max"
             );
         }

@@ -420,7 +420,7 @@ impl<M: FmuModel> Instance<M> {
         let time = self.core.time;
         let tolerance = communication_tolerance(time, step);
         let difference = (current - time).abs();
-        if !(difference <= tolerance) {
+        if difference.is_nan() || difference > tolerance {
             return Err(Fault::CommunicationPoint {
                 given: current,
                 expected: time,

@@ -88,7 +88,7 @@ impl Logger {
 }
 
 /// Calls the host's logger, if there is one, with `"%s"` and the message.
-pub fn send(
+pub(crate) fn send(
     callback: fmi2CallbackLogger,
     environment: fmi2ComponentEnvironment,
     instance_name: &CStr,
