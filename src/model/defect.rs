@@ -96,6 +96,9 @@ impl DefectEvents {
     /// Z balls and defect angle φ_f \[rad\]. Empty if healthy or not moving.
     pub fn new(t0: f64, t1: f64, psi0: f64, rate: f64, ball_count: u32, defect_angle: f64) -> Self {
         let pitch = TAU / f64::from(ball_count);
+        // Only ψ modulo the pitch matters. Reduced, the lattice indices stay small, so stepping
+        // one index always moves ψ (at |ψ0|/pitch > 2^53 `k + 1 == k` and `next` never ended).
+        let psi0 = psi0.rem_euclid(pitch);
         let direction = if rate > 0.0 {
             1.0
         } else if rate < 0.0 {
@@ -125,6 +128,17 @@ impl DefectEvents {
             next_exit,
             direction: if defect_angle > 0.0 { direction } else { 0.0 },
         }
+    }
+}
+
+impl DefectEvents {
+    /// An upper bound on the number of events in (t0, t1): each ball passage is one entry and
+    /// one exit. NaN or infinite when the interval or the rate are beyond representation.
+    pub fn count_bound(&self) -> f64 {
+        if self.direction == 0.0 {
+            return 0.0;
+        }
+        2.0 * ((self.t1 - self.t0) * self.rate.abs() / self.pitch + 2.0)
     }
 }
 
@@ -259,5 +273,24 @@ mod tests {
         assert!(DefectEvents::new(0.0, 0.2, psi0, rate, z, 0.0)
             .next()
             .is_none());
+    }
+
+    #[test]
+    fn huge_start_angles_end_and_the_bound_holds() {
+        // ψ0 = 1e17 rad: unreduced, `k + 1 == k` and the iterator never ended.
+        for psi0 in [1e17, -3e20, 1e300] {
+            let events = DefectEvents::new(0.0, 0.2, psi0, 100.0, 9, 0.05);
+            let bound = events.count_bound();
+            let n = events.count();
+            assert!((56..=58).contains(&n), "ψ0 = {psi0}: {n} events");
+            assert!(n as f64 <= bound, "{n} > {bound}");
+        }
+        // At absurd rates the bound says so at once, without walking the events.
+        let dense = DefectEvents::new(0.0, 1e-4, 0.3, -1e300, 9, 0.05);
+        assert!(dense.count_bound() > 1e290);
+        assert_eq!(
+            DefectEvents::new(0.0, 1.0, 0.3, 0.0, 9, 0.05).count_bound(),
+            0.0
+        );
     }
 }

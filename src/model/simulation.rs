@@ -361,9 +361,19 @@ impl Simulation {
         let mut budget = cap;
         let result = match &mut self.solver {
             SolverState::Adaptive(dp) => {
+                let events = system.defect_events(t_end);
+                // Every defect event starts a solver step: more events than the budget can never
+                // complete, so refuse at once rather than walk them (at absurd speeds there can
+                // be 10^290 events in a step).
+                if !(events.count_bound() <= budget as f64) {
+                    return Err(SimulationError::Solver(SolverError::TooManySteps {
+                        time_reached: self.time,
+                        cap,
+                    }));
+                }
                 let mut t_a = self.time;
                 let mut result = Ok(());
-                for t_event in system.defect_events(t_end) {
+                for t_event in events {
                     result = dp.integrate(&system, t_a, t_event, &mut self.motion, &mut budget);
                     if result.is_err() {
                         break;
