@@ -20,11 +20,11 @@ use std::ptr;
 
 use super::categories::{LOG_EVENTS, LOG_STATUS_DISCARD, LOG_STATUS_ERROR};
 use super::error::Fault;
-use super::instance::Instance;
+use super::instance::{Instance, INSTANCE_MAGIC};
 use super::logging::{c_string, send, Logger};
 use super::machine::{Call, MachineState};
 use super::model::FmuModel;
-use super::state::{deserialize, serialize, SavedState};
+use super::state::{deserialize, serialize, SavedState, STATE_MAGIC};
 use super::types::*;
 use super::variable::Kind;
 
@@ -66,7 +66,12 @@ unsafe fn instance_mut<'a, M: FmuModel>(c: fmi2Component) -> Option<&'a mut Inst
     if p.is_null() || !p.is_aligned() {
         return None;
     }
-    // SAFETY: non-NULL and aligned; the caller guarantees it came from fmi2Instantiate.
+    // SAFETY: non-NULL and aligned; read only the leading tag (repr(C)) before taking a reference,
+    // so that a pointer to a smaller object (an FMU state, say) is refused without reading past it.
+    if unsafe { p.cast::<u64>().read() } != INSTANCE_MAGIC {
+        return None;
+    }
+    // SAFETY: tagged as an instance created by fmi2Instantiate.
     let instance = unsafe { &mut *p };
     instance.magic_ok().then_some(instance)
 }
@@ -211,7 +216,15 @@ unsafe fn saved<'a, M: FmuModel>(
             "is not an FMU state of this FMU",
         ));
     }
-    // SAFETY: non-NULL, aligned, from fmi2GetFMUstate or fmi2DeSerializeFMUstate per the caller.
+    // SAFETY: non-NULL and aligned; the leading tag (repr(C)) is read first, as in `instance_mut`.
+    if unsafe { p.cast::<u64>().read() } != STATE_MAGIC {
+        return Err(Fault::invalid(
+            argument,
+            format!("{p:p}"),
+            "is not an FMU state of this FMU (or was freed)",
+        ));
+    }
+    // SAFETY: tagged as a state from fmi2GetFMUstate or fmi2DeSerializeFMUstate.
     let saved = unsafe { &mut *p };
     if saved.is_ours() {
         Ok(saved)

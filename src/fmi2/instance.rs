@@ -77,7 +77,9 @@ impl<M: FmuModel> Default for Core<M> {
     }
 }
 
-/// One instance: what the host's fmi2Component points to.
+/// One instance: what the host's fmi2Component points to. `repr(C)` with the tag first, so the
+/// tag can be read before anything else of a pointer the host passed.
+#[repr(C)]
 pub struct Instance<M: FmuModel> {
     magic: u64,
     /// The host's logger and the debug-logging settings (not part of an FMU state).

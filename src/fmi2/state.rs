@@ -33,7 +33,8 @@ pub const TRAILER_LEN: usize = 4;
 /// Tag at the start of every in-memory FMU state.
 pub const STATE_MAGIC: u64 = u64::from_le_bytes(*b"FMI2SAVE");
 
-/// What an fmi2FMUstate points to.
+/// What an fmi2FMUstate points to (`repr(C)`, tag first, like [`super::instance::Instance`]).
+#[repr(C)]
 pub struct SavedState<M: FmuModel> {
     magic: u64,
     /// GUID of the FMU that saved it.
