@@ -502,6 +502,6 @@ impl Simulation {
 fn memory_is_sane(m: &AdaptiveMemory<2>) -> bool {
     m.next_step.is_finite()
         && m.next_step >= 0.0
-        && m.previous_error.is_finite()
-        && m.previous_error > 0.0
+        && m.log_previous_error.is_finite()
+        && m.log_previous_error <= 0.0
 }

@@ -43,6 +43,8 @@ const BETA: f64 = 0.04;
 const EXPO1: f64 = 0.2 - BETA * 0.75;
 const FAC_MIN: f64 = 0.2;
 const FAC_MAX: f64 = 10.0;
+/// ln 1e-4: the smallest previous error the PI controller remembers (as DOPRI5).
+const LOG_ERROR_FLOOR: f64 = -9.210_340_371_976_184;
 
 /// Settings of the adaptive method.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -75,8 +77,9 @@ impl Default for AdaptiveSettings {
 pub struct AdaptiveMemory<const N: usize> {
     /// Proposed next step \[s\]; 0 = none yet.
     pub next_step: f64,
-    /// Previous accepted error ratio (PI controller).
-    pub previous_error: f64,
+    /// Natural log of the previous accepted error ratio (PI controller), kept as a log so a
+    /// step costs one ln and one exp instead of two pow.
+    pub log_previous_error: f64,
     /// Time and state at which `derivative` holds f (FSAL), if valid.
     pub fsal: Option<(f64, MotionState<N>, MotionState<N>)>,
 }
@@ -85,7 +88,7 @@ impl<const N: usize> Default for AdaptiveMemory<N> {
     fn default() -> Self {
         Self {
             next_step: 0.0,
-            previous_error: 1e-4,
+            log_previous_error: LOG_ERROR_FLOOR,
             fsal: None,
         }
     }
@@ -329,10 +332,11 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
                 continue;
             }
 
-            let fac11 = err.powf(EXPO1);
+            let log_err = err.max(1e-300).ln();
             if err <= 1.0 {
                 self.stats.steps += 1;
-                let fac = (fac11 / self.memory.previous_error.powf(BETA) / SAFETY)
+                let fac = ((EXPO1 * log_err - BETA * self.memory.log_previous_error).exp()
+                    / SAFETY)
                     .clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
                 let mut h_next = h / fac;
                 if last_rejected {
@@ -342,7 +346,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
                     // The shortened step says nothing against the step it replaced.
                     h_next = h_next.max(proposal);
                 }
-                self.memory.previous_error = err.max(1e-4);
+                self.memory.log_previous_error = log_err.max(LOG_ERROR_FLOOR);
                 last_rejected = false;
                 t = t_new;
                 y = y_new;
@@ -357,7 +361,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
             } else {
                 self.stats.rejected += 1;
                 last_rejected = true;
-                h /= (fac11 / SAFETY).min(1.0 / FAC_MIN);
+                h /= ((EXPO1 * log_err).exp() / SAFETY).min(1.0 / FAC_MIN);
             }
         }
     }
