@@ -1,6 +1,8 @@
 //! Speed figures of issue 5 (a benchmark that prints, not a timed test):
 //! `cargo bench --bench speed`. Each figure is the best of several runs of 1 simulated second
 //! at 12 kHz output, with the solver's counters and the accuracy against a tolerance-1e-10 run.
+//! Times are the thread's CPU time (the wall clock is printed too): on a machine shared with
+//! builds the wall clock measures the neighbours.
 
 use std::time::Instant;
 
@@ -11,11 +13,24 @@ use bearing::model::{
 
 const REPEATS: usize = 7;
 
+/// CPU time of this thread \[s\]: on a shared machine it is less disturbed than the wall clock.
+fn thread_cpu_seconds() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime writes one timespec through a valid pointer.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
+
 fn simulate(inputs: Inputs, tolerance: f64) -> (Vec<Outputs>, SolverStats, f64) {
     let mut best = f64::INFINITY;
+    let mut wall_best = f64::INFINITY;
     let mut result = None;
     for _ in 0..REPEATS {
         let start = Instant::now();
+        let cpu_start = thread_cpu_seconds();
         let mut sim = Simulation::new(
             BearingParams::default(),
             inputs,
@@ -28,13 +43,22 @@ fn simulate(inputs: Inputs, tolerance: f64) -> (Vec<Outputs>, SolverStats, f64) 
         .expect("valid case");
         let out = run_sampled(&mut sim, 1.0 / CWRU_SAMPLE_RATE, 12_000, |_| inputs)
             .expect("run completes");
-        best = best.min(start.elapsed().as_secs_f64());
+        let cpu = thread_cpu_seconds() - cpu_start;
+        wall_best = wall_best.min(start.elapsed().as_secs_f64());
+        best = best.min(cpu);
         result = Some((out, sim.solver_stats()));
         if tolerance < 1e-9 {
             break;
         }
     }
     let (out, stats) = result.expect("at least one run");
+    if tolerance >= 1e-9 {
+        println!(
+            "  (best wall-clock {:.2} ms, best thread CPU {:.2} ms)",
+            wall_best * 1e3,
+            best * 1e3
+        );
+    }
     (out, stats, best)
 }
 
@@ -44,7 +68,7 @@ fn report(name: &str, inputs: Inputs, target_ms: f64) {
     let error = relative_acceleration_error(&out, &reference);
     let ms = seconds * 1e3;
     println!(
-        "{name}: {ms:.2} ms per simulated second ({:.0}x real time; target <= {target_ms} ms: {}), \
+        "{name}: {ms:.2} ms CPU per simulated second ({:.0}x real time; target <= {target_ms} ms: {}), \
          {} steps, {} rejected, {} rhs evaluations ({:.1} ns each), ax error {error:.2e} of max|ax|",
         1e3 / ms,
         if ms <= target_ms { "met" } else { "MISSED" },
