@@ -38,7 +38,7 @@ pub enum Fault {
         state: MachineState,
         reason: String,
     },
-    #[error("{} = {value} is not a finite number", variable.label())]
+    #[error("{} = {value:?} is not a finite number", variable.label())]
     NotFinite {
         variable: &'static Variable,
         value: f64,

@@ -177,7 +177,7 @@ impl Variable {
                 value,
             });
         }
-        self.check_range(value, &value.to_string())
+        self.check_range(value, &number(value))
     }
 
     /// min/max of an Integer value.
@@ -189,11 +189,7 @@ impl Variable {
         let below = self.min.is_some_and(|lo| value < lo);
         let above = self.max.is_some_and(|hi| value > hi);
         if below || above {
-            let fmt_limit = |x: Option<f64>| match (x, self.kind) {
-                (None, _) => String::from("-"),
-                (Some(x), Kind::Integer) => format!("{}", x as i64),
-                (Some(x), _) => format!("{x}"),
-            };
+            let fmt_limit = |x: Option<f64>| x.map_or_else(|| String::from("-"), number);
             return Err(Fault::OutOfRange {
                 variable: self,
                 value: shown.to_string(),
@@ -206,5 +202,15 @@ impl Variable {
     /// `name (vr N)` for messages.
     pub fn label(&self) -> String {
         format!("{} (vr {})", self.name, self.value_reference)
+    }
+}
+
+/// A number for messages: integers plainly ("10"), others in their shortest exact form
+/// ("1e-300", "0.0001778").
+pub fn number(x: f64) -> String {
+    if x.fract() == 0.0 && x.abs() < 1e15 {
+        format!("{x}")
+    } else {
+        format!("{x:?}")
     }
 }
