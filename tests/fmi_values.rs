@@ -99,7 +99,7 @@ fn unknown_value_references_and_wrong_types_are_refused() {
     recover(&f);
     refused(
         &f,
-        f.set_boolean(&[COUNT], &[1]).clone(),
+        f.set_boolean(&[COUNT], &[1]),
         &["count (vr 3) is a Integer, not a Boolean"],
     );
     recover(&f);
