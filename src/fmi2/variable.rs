@@ -189,11 +189,16 @@ impl Variable {
         let below = self.min.is_some_and(|lo| value < lo);
         let above = self.max.is_some_and(|hi| value > hi);
         if below || above {
-            let fmt_limit = |x: Option<f64>| x.map_or_else(|| String::from("-"), number);
+            let limit = match (self.min, self.max) {
+                (Some(lo), Some(hi)) => format!("[{}, {}]", number(lo), number(hi)),
+                (Some(lo), None) => format!("[{}, +inf)", number(lo)),
+                (None, Some(hi)) => format!("(-inf, {}]", number(hi)),
+                (None, None) => unreachable!("no limit was exceeded"),
+            };
             return Err(Fault::OutOfRange {
                 variable: self,
                 value: shown.to_string(),
-                limit: format!("[{}, {}]", fmt_limit(self.min), fmt_limit(self.max)),
+                limit,
             });
         }
         Ok(())
