@@ -405,7 +405,8 @@ impl Simulation {
             self.cage_angle,
         );
         let (a, contact) = system.evaluate(self.time, &self.motion.q, &self.motion.v);
-        let f = characteristic_frequencies(self.model.params(), self.inputs.shaft_speed);
+        // Frequencies are magnitudes: a reverse-running shaft passes its defect just as often.
+        let f = characteristic_frequencies(self.model.params(), self.inputs.shaft_speed.abs());
         Outputs {
             x: self.motion.q[0],
             y: self.motion.q[1],
