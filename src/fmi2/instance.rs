@@ -253,13 +253,21 @@ impl<M: FmuModel> Instance<M> {
         Ok(fmi2Status::fmi2OK)
     }
 
-    fn ensure_calculated(&mut self, variables: &[&'static Variable]) -> Result<(), Fault> {
-        let needs = variables.iter().any(|v| {
-            matches!(
+    fn lookup_all(vrs: &[fmi2ValueReference], kind: Kind) -> Result<Vec<&'static Variable>, Fault> {
+        vrs.iter().map(|vr| M::info().lookup(*vr, kind)).collect()
+    }
+
+    /// Checks that every value reference names a variable of this kind and recalculates the
+    /// outputs if any is one and they are stale. Allocation-free: fmi2Get* runs every step.
+    fn prepare_get(&mut self, vrs: &[fmi2ValueReference], kind: Kind) -> Result<(), Fault> {
+        let mut needs = false;
+        for vr in vrs {
+            let v = M::info().lookup(*vr, kind)?;
+            needs |= matches!(
                 v.causality,
                 Causality::Output | Causality::CalculatedParameter
-            )
-        });
+            );
+        }
         if needs && self.core.dirty {
             let experiment = self.core.experiment;
             self.core
@@ -271,23 +279,18 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    fn lookup_all(vrs: &[fmi2ValueReference], kind: Kind) -> Result<Vec<&'static Variable>, Fault> {
-        vrs.iter().map(|vr| M::info().lookup(*vr, kind)).collect()
-    }
-
     /// fmi2GetReal.
     pub fn get_real(
         &mut self,
         vrs: &[fmi2ValueReference],
         values: &mut [f64],
     ) -> Result<fmi2Status, Fault> {
-        let variables = Self::lookup_all(vrs, Kind::Real)?;
-        self.ensure_calculated(&variables)?;
-        for (v, out) in variables.iter().zip(values.iter_mut()) {
+        self.prepare_get(vrs, Kind::Real)?;
+        for (vr, out) in vrs.iter().zip(values.iter_mut()) {
             *out = self
                 .core
                 .model
-                .get_real(v.value_reference)
+                .get_real(*vr)
                 .map_err(|e| Fault::Model(e.0))?;
         }
         Ok(fmi2Status::fmi2OK)
@@ -299,13 +302,12 @@ impl<M: FmuModel> Instance<M> {
         vrs: &[fmi2ValueReference],
         values: &mut [i32],
     ) -> Result<fmi2Status, Fault> {
-        let variables = Self::lookup_all(vrs, Kind::Integer)?;
-        self.ensure_calculated(&variables)?;
-        for (v, out) in variables.iter().zip(values.iter_mut()) {
+        self.prepare_get(vrs, Kind::Integer)?;
+        for (vr, out) in vrs.iter().zip(values.iter_mut()) {
             *out = self
                 .core
                 .model
-                .get_integer(v.value_reference)
+                .get_integer(*vr)
                 .map_err(|e| Fault::Model(e.0))?;
         }
         Ok(fmi2Status::fmi2OK)
@@ -317,13 +319,12 @@ impl<M: FmuModel> Instance<M> {
         vrs: &[fmi2ValueReference],
         values: &mut [i32],
     ) -> Result<fmi2Status, Fault> {
-        let variables = Self::lookup_all(vrs, Kind::Boolean)?;
-        self.ensure_calculated(&variables)?;
-        for (v, out) in variables.iter().zip(values.iter_mut()) {
+        self.prepare_get(vrs, Kind::Boolean)?;
+        for (vr, out) in vrs.iter().zip(values.iter_mut()) {
             let b = self
                 .core
                 .model
-                .get_boolean(v.value_reference)
+                .get_boolean(*vr)
                 .map_err(|e| Fault::Model(e.0))?;
             *out = i32::from(b);
         }
