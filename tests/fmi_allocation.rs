@@ -73,7 +73,7 @@ fn steady_state_steps_do_not_allocate_and_an_instance_is_small() {
     let h = 1.0 / 12_000.0;
     let mut values = [0.0; OUTPUTS.len()];
     let mut balls = [0; 1];
-    let mut step = |k: usize, values: &mut [f64], balls: &mut [i32]| unsafe {
+    let step = |k: usize, values: &mut [f64], balls: &mut [i32]| unsafe {
         let t = k as f64 * h;
         assert_eq!(fmi2DoStep(fmu.c, t, h, fmi2True), fmi2Status::fmi2OK);
         assert_eq!(
