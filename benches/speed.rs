@@ -11,7 +11,68 @@ use bearing::model::{
     rpm_to_rad_per_s, BearingParams, Inputs, Outputs, Simulation, SimulationSettings, SolverStats,
 };
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use bearing::fmi2::bearing::variables::{vr, GUID};
+use bearing::fmi2::bearing::{fmi2DoStep, fmi2GetReal, BearingFmu};
+use bearing::fmi2::types::{fmi2Status, fmi2True};
+
 const REPEATS: usize = 7;
+
+/// The Real outputs read after every step.
+const OUTPUTS: [u32; 17] = [
+    vr::X,
+    vr::Y,
+    vr::VX,
+    vr::VY,
+    vr::AX,
+    vr::AY,
+    vr::CONTACT_FORCE_X,
+    vr::CONTACT_FORCE_Y,
+    vr::CONTACT_FORCE,
+    vr::MAX_BALL_LOAD,
+    vr::DEFECT_EXCITATION,
+    vr::SHAFT_ANGLE,
+    vr::CAGE_ANGLE,
+    vr::BPFI,
+    vr::BPFO,
+    vr::FTF,
+    vr::BSF,
+];
+
+/// Best thread CPU time \[s\] of 12,000 fmi2DoStep of 1/12,000 s, each followed by fmi2GetReal of
+/// the 17 Real outputs, through the exported C functions in-process (defaults: case 1).
+fn through_the_c_abi() -> f64 {
+    let mut best = f64::INFINITY;
+    for _ in 0..REPEATS {
+        let Ok(fmu) = common::Fmu::<BearingFmu>::with(GUID, false) else {
+            panic!("fmi2Instantiate refused");
+        };
+        assert_eq!(fmu.setup(None, 0.0, None), fmi2Status::fmi2OK);
+        assert_eq!(fmu.enter(), fmi2Status::fmi2OK);
+        assert_eq!(fmu.exit(), fmi2Status::fmi2OK);
+        let mut values = [0.0; OUTPUTS.len()];
+        let h = 1.0 / CWRU_SAMPLE_RATE;
+        let start = thread_cpu_seconds();
+        for k in 0..12_000 {
+            // SAFETY: a live instance, arrays of the stated lengths.
+            unsafe {
+                assert_eq!(
+                    fmi2DoStep(fmu.c, k as f64 * h, h, fmi2True),
+                    fmi2Status::fmi2OK
+                );
+                assert_eq!(
+                    fmi2GetReal(fmu.c, OUTPUTS.as_ptr(), OUTPUTS.len(), values.as_mut_ptr()),
+                    fmi2Status::fmi2OK
+                );
+            }
+        }
+        best = best.min(thread_cpu_seconds() - start);
+        assert!(values[4].is_finite());
+    }
+    best
+}
 
 /// CPU time of this thread \[s\]: on a shared machine it is less disturbed than the wall clock.
 fn thread_cpu_seconds() -> f64 {
@@ -62,7 +123,7 @@ fn simulate(inputs: Inputs, tolerance: f64) -> (Vec<Outputs>, SolverStats, f64) 
     (out, stats, best)
 }
 
-fn report(name: &str, inputs: Inputs, target_ms: f64) {
+fn report(name: &str, inputs: Inputs, target_ms: f64) -> f64 {
     let (reference, _, _) = simulate(inputs, 1e-10);
     let (out, stats, seconds) = simulate(inputs, SimulationSettings::default().tolerance);
     let error = relative_acceleration_error(&out, &reference);
@@ -77,6 +138,7 @@ fn report(name: &str, inputs: Inputs, target_ms: f64) {
         stats.rhs_evaluations,
         seconds * 1e9 / stats.rhs_evaluations as f64,
     );
+    seconds
 }
 
 fn main() {
@@ -84,7 +146,7 @@ fn main() {
         "bearing speed benchmark, {} cores available, one core used",
         std::thread::available_parallelism().map_or(1, |n| n.get())
     );
-    report(
+    let native = report(
         "native case 1 (1797 rpm, 300 N, W = 0.1778 mm)",
         Inputs::default(),
         5.0,
@@ -97,5 +159,13 @@ fn main() {
             ..Inputs::default()
         },
         50.0,
+    );
+    let abi = through_the_c_abi();
+    let ratio = abi / native;
+    println!(
+        "through the C ABI, case 1: 12,000 fmi2DoStep + fmi2GetReal(17 outputs): {:.2} ms CPU, \
+         {ratio:.3}x the native figure (target <= 1.2x: {})",
+        abi * 1e3,
+        if ratio <= 1.2 { "met" } else { "MISSED" }
     );
 }
