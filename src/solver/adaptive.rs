@@ -433,6 +433,36 @@ mod tests {
     }
 
     #[test]
+    fn fixed_step_error_shows_fifth_order() {
+        // A tolerance nothing can violate and a step cap make the method run at fixed steps.
+        let osc = LinearOscillator {
+            omega: 2.0 * std::f64::consts::PI,
+            zeta: 0.1,
+        };
+        let error = |steps: u32| {
+            let h = 1.0 / f64::from(steps);
+            let mut dp = DormandPrince::<1>::new(AdaptiveSettings {
+                rtol: 0.0,
+                atol_position: 1e10,
+                atol_velocity: 1e10,
+                max_step: h,
+            });
+            dp.memory.next_step = h;
+            let mut y = MotionState { q: [1.0], v: [0.0] };
+            let mut budget = u64::MAX;
+            for k in 0..steps {
+                let (a, b) = (f64::from(k) * h, f64::from(k + 1) * h);
+                dp.integrate(&osc, a, b, &mut y, &mut budget).unwrap();
+            }
+            assert_eq!(dp.stats.steps, u64::from(steps));
+            (y.q[0] - osc.exact(1.0).0).abs()
+        };
+        let (e1, e2) = (error(20), error(40));
+        let order = (e1 / e2).log2();
+        assert!((4.7..5.3).contains(&order), "order {order}: {e1:e}, {e2:e}");
+    }
+
+    #[test]
     fn lands_exactly_on_the_end_time() {
         let osc = LinearOscillator {
             omega: 10.0,
