@@ -1,48 +1,19 @@
-//! Dormand–Prince 5(4): explicit, embedded error estimate, FSAL, PI step-size control
-//! (Hairer, Nørsett & Wanner, "Solving ODEs I", section II.4 and the DOPRI5 code).
+//! Embedded explicit Runge–Kutta integration with error control: the step loop, the PI
+//! step-size controller, landing on the interval end and first-same-as-last reuse, shared by the
+//! methods (Hairer, Nørsett & Wanner, "Solving ODEs I", sections II.4 and II.5, and the DOPRI5
+//! and DOP853 codes). A method is a [`Tableau`]: one trial step and its scaled error.
+
+use std::marker::PhantomData;
 
 use serde::{Deserialize, Serialize};
 
 use super::{Integrator, MotionState, SecondOrderSystem, SolverError, SolverStats};
 
-const C2: f64 = 1.0 / 5.0;
-const C3: f64 = 3.0 / 10.0;
-const C4: f64 = 4.0 / 5.0;
-const C5: f64 = 8.0 / 9.0;
-const A21: f64 = 1.0 / 5.0;
-const A31: f64 = 3.0 / 40.0;
-const A32: f64 = 9.0 / 40.0;
-const A41: f64 = 44.0 / 45.0;
-const A42: f64 = -56.0 / 15.0;
-const A43: f64 = 32.0 / 9.0;
-const A51: f64 = 19372.0 / 6561.0;
-const A52: f64 = -25360.0 / 2187.0;
-const A53: f64 = 64448.0 / 6561.0;
-const A54: f64 = -212.0 / 729.0;
-const A61: f64 = 9017.0 / 3168.0;
-const A62: f64 = -355.0 / 33.0;
-const A63: f64 = 46732.0 / 5247.0;
-const A64: f64 = 49.0 / 176.0;
-const A65: f64 = -5103.0 / 18656.0;
-const A71: f64 = 35.0 / 384.0;
-const A73: f64 = 500.0 / 1113.0;
-const A74: f64 = 125.0 / 192.0;
-const A75: f64 = -2187.0 / 6784.0;
-const A76: f64 = 11.0 / 84.0;
-// Fifth-order weights minus the embedded fourth-order ones.
-const E1: f64 = 71.0 / 57600.0;
-const E3: f64 = -71.0 / 16695.0;
-const E4: f64 = 71.0 / 1920.0;
-const E5: f64 = -17253.0 / 339200.0;
-const E6: f64 = 22.0 / 525.0;
-const E7: f64 = -1.0 / 40.0;
+pub use super::dop853::Dop853;
+pub use super::dopri5::Dopri5;
 
-/// Step-size controller constants of DOPRI5.
+/// Safety factor of the step-size update.
 const SAFETY: f64 = 0.9;
-const BETA: f64 = 0.04;
-const EXPO1: f64 = 0.2 - BETA * 0.75;
-const FAC_MIN: f64 = 0.2;
-const FAC_MAX: f64 = 10.0;
 /// ln 1e-4: the smallest previous error the PI controller remembers (as DOPRI5).
 const LOG_ERROR_FLOOR: f64 = -9.210_340_371_976_184;
 
@@ -70,6 +41,73 @@ impl Default for AdaptiveSettings {
     }
 }
 
+impl AdaptiveSettings {
+    /// Error weights (position, velocity) of component k between states y0 and y1.
+    #[inline]
+    pub fn scale<const N: usize>(
+        &self,
+        k: usize,
+        y0: &MotionState<N>,
+        y1: &MotionState<N>,
+    ) -> (f64, f64) {
+        (
+            self.atol_position + self.rtol * y0.q[k].abs().max(y1.q[k].abs()),
+            self.atol_velocity + self.rtol * y0.v[k].abs().max(y1.v[k].abs()),
+        )
+    }
+}
+
+/// (dq/dt, dv/dt) = (v, a), held as a MotionState for arithmetic convenience.
+pub type Derivative<const N: usize> = MotionState<N>;
+
+/// One embedded Runge–Kutta pair.
+pub trait Tableau: Clone + Copy + std::fmt::Debug + PartialEq + Default + 'static {
+    /// Order of the propagated solution (for the starting-step estimate).
+    const ORDER: i32;
+    /// Exponent of the error in the step-size update.
+    const EXPONENT: f64;
+    /// Exponent of the previous error (PI control; 0 = plain I control).
+    const BETA: f64;
+    /// Smallest and largest factor of a step-size change.
+    const FAC_MIN: f64;
+    /// See `FAC_MIN`.
+    const FAC_MAX: f64;
+
+    /// One trial step of size h from (t, y), where k1 = f(t, y), ending at `t_new` (t + h, or
+    /// the interval end exactly). Returns the new state, f(t_new, y_new) and the scaled error
+    /// norm (accept when <= 1). `f` evaluates the derivative and counts.
+    fn attempt<const N: usize>(
+        f: &mut impl FnMut(f64, &MotionState<N>) -> Derivative<N>,
+        settings: &AdaptiveSettings,
+        t: f64,
+        h: f64,
+        t_new: f64,
+        y: &MotionState<N>,
+        k1: &Derivative<N>,
+    ) -> (MotionState<N>, Derivative<N>, f64);
+}
+
+/// y + h Σ_j a_j k_j over the first `a.len()` stages.
+#[inline(always)]
+pub(super) fn stage_state<const N: usize>(
+    y: &MotionState<N>,
+    h: f64,
+    a: &[f64],
+    k: &[Derivative<N>],
+) -> MotionState<N> {
+    let mut out = *y;
+    for i in 0..N {
+        let (mut dq, mut dv) = (0.0, 0.0);
+        for (aj, kj) in a.iter().zip(k) {
+            dq += aj * kj.q[i];
+            dv += aj * kj.v[i];
+        }
+        out.q[i] += h * dq;
+        out.v[i] += h * dv;
+    }
+    out
+}
+
 /// What the method carries from one call to the next: the step-size proposal, the controller's
 /// previous error, and the first-same-as-last derivative. Part of a snapshot, so a restored
 /// simulation continues bit-identically.
@@ -94,32 +132,38 @@ impl<const N: usize> Default for AdaptiveMemory<N> {
     }
 }
 
-/// The Dormand–Prince 5(4) integrator.
+/// An error-controlled integrator with the embedded pair `T`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct DormandPrince<const N: usize> {
+#[serde(bound = "")]
+pub struct Adaptive<const N: usize, T: Tableau> {
     /// Tolerances and limits.
     pub settings: AdaptiveSettings,
     /// Carried state of the controller.
     pub memory: AdaptiveMemory<N>,
     /// Counters.
     pub stats: SolverStats,
+    #[serde(skip)]
+    method: PhantomData<T>,
 }
 
-/// (dq/dt, dv/dt) = (v, a), held as a MotionState for arithmetic convenience.
-type Derivative<const N: usize> = MotionState<N>;
+/// Dormand–Prince 5(4), 6 evaluations per step.
+pub type DormandPrince<const N: usize> = Adaptive<N, Dopri5>;
+/// Dormand–Prince 8(5,3), 12 evaluations per step.
+pub type DormandPrince853<const N: usize> = Adaptive<N, Dop853>;
 
-impl<const N: usize> DormandPrince<N> {
+impl<const N: usize, T: Tableau> Adaptive<N, T> {
     /// A fresh integrator.
     pub fn new(settings: AdaptiveSettings) -> Self {
         Self {
             settings,
             memory: AdaptiveMemory::default(),
             stats: SolverStats::default(),
+            method: PhantomData,
         }
     }
 
-    /// Forgets the FSAL derivative and step proposal; call when the system itself changed
-    /// (e.g. new inputs), since they were computed for the old one.
+    /// Forgets the FSAL derivative; call when the system itself changed (e.g. new inputs),
+    /// since it was computed for the old one.
     pub fn invalidate(&mut self) {
         self.memory.fsal = None;
     }
@@ -137,19 +181,11 @@ impl<const N: usize> DormandPrince<N> {
         }
     }
 
-    fn scale(&self, k: usize, y0: &MotionState<N>, y1: &MotionState<N>) -> (f64, f64) {
-        let s = &self.settings;
-        (
-            s.atol_position + s.rtol * y0.q[k].abs().max(y1.q[k].abs()),
-            s.atol_velocity + s.rtol * y0.v[k].abs().max(y1.v[k].abs()),
-        )
-    }
-
     /// Scaled RMS norm of a derivative-like quantity relative to state y.
     fn norm(&self, d: &MotionState<N>, y: &MotionState<N>) -> f64 {
         let mut sum = 0.0;
         for k in 0..N {
-            let (sq, sv) = self.scale(k, y, y);
+            let (sq, sv) = self.settings.scale(k, y, y);
             sum += (d.q[k] / sq).powi(2) + (d.v[k] / sv).powi(2);
         }
         (sum / (2 * N) as f64).sqrt()
@@ -172,7 +208,7 @@ impl<const N: usize> DormandPrince<N> {
             0.01 * d0 / d1
         };
         h0 = h0.min(span).min(self.settings.max_step);
-        let y1 = axpy(y, h0, f0);
+        let y1 = stage_state(y, h0, &[1.0], std::slice::from_ref(f0));
         let f1 = self.derivative(system, t + h0, &y1);
         let mut diff = f1;
         for k in 0..N {
@@ -184,45 +220,17 @@ impl<const N: usize> DormandPrince<N> {
         let h1 = if dmax <= 1e-15 {
             (h0 * 1e-3).max(1e-6)
         } else {
-            (0.01 / dmax).powf(0.2)
+            (0.01 / dmax).powf(1.0 / f64::from(T::ORDER))
         };
         (100.0 * h0).min(h1).min(self.settings.max_step)
     }
-}
-
-fn axpy<const N: usize>(y: &MotionState<N>, h: f64, k: &Derivative<N>) -> MotionState<N> {
-    let mut out = *y;
-    for i in 0..N {
-        out.q[i] += h * k.q[i];
-        out.v[i] += h * k.v[i];
-    }
-    out
-}
-
-/// y + h Σ a_j k_j.
-fn combine<const N: usize>(
-    y: &MotionState<N>,
-    h: f64,
-    terms: &[(f64, &Derivative<N>)],
-) -> MotionState<N> {
-    let mut out = *y;
-    for i in 0..N {
-        let (mut dq, mut dv) = (0.0, 0.0);
-        for (a, k) in terms {
-            dq += a * k.q[i];
-            dv += a * k.v[i];
-        }
-        out.q[i] += h * dq;
-        out.v[i] += h * dv;
-    }
-    out
 }
 
 fn is_finite<const N: usize>(y: &MotionState<N>) -> bool {
     y.q.iter().chain(y.v.iter()).all(|x| x.is_finite())
 }
 
-impl<const N: usize> Integrator<N> for DormandPrince<N> {
+impl<const N: usize, T: Tableau> Integrator<N> for Adaptive<N, T> {
     fn integrate<S: SecondOrderSystem<N>>(
         &mut self,
         system: &S,
@@ -270,74 +278,41 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
             if landing {
                 h = t1 - t;
             }
-            let k2 = self.derivative(system, t + C2 * h, &combine(&y, h, &[(A21, &k1)]));
-            let k3 = self.derivative(
-                system,
-                t + C3 * h,
-                &combine(&y, h, &[(A31, &k1), (A32, &k2)]),
-            );
-            let k4 = self.derivative(
-                system,
-                t + C4 * h,
-                &combine(&y, h, &[(A41, &k1), (A42, &k2), (A43, &k3)]),
-            );
-            let k5 = self.derivative(
-                system,
-                t + C5 * h,
-                &combine(&y, h, &[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
-            );
-            let k6 = self.derivative(
-                system,
-                t + h,
-                &combine(
-                    &y,
-                    h,
-                    &[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)],
-                ),
-            );
-            let y_new = combine(
-                &y,
-                h,
-                &[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)],
-            );
             let t_new = if landing { t1 } else { t + h };
-            let k7 = self.derivative(system, t_new, &y_new);
+            let settings = self.settings;
+            let mut evaluations = 0;
+            let (y_new, k_new, err) = T::attempt(
+                &mut |ts, ys| {
+                    evaluations += 1;
+                    MotionState {
+                        q: ys.v,
+                        v: system.acceleration(ts, &ys.q, &ys.v),
+                    }
+                },
+                &settings,
+                t,
+                h,
+                t_new,
+                &y,
+                &k1,
+            );
+            self.stats.rhs_evaluations += evaluations;
 
-            let mut sum = 0.0;
-            for i in 0..N {
-                let eq = h
-                    * (E1 * k1.q[i]
-                        + E3 * k3.q[i]
-                        + E4 * k4.q[i]
-                        + E5 * k5.q[i]
-                        + E6 * k6.q[i]
-                        + E7 * k7.q[i]);
-                let ev = h
-                    * (E1 * k1.v[i]
-                        + E3 * k3.v[i]
-                        + E4 * k4.v[i]
-                        + E5 * k5.v[i]
-                        + E6 * k6.v[i]
-                        + E7 * k7.v[i]);
-                let (sq, sv) = self.scale(i, &y, &y_new);
-                sum += (eq / sq).powi(2) + (ev / sv).powi(2);
-            }
-            let err = (sum / (2 * N) as f64).sqrt();
-
-            if !(err.is_finite() && is_finite(&y_new) && is_finite(&k7)) {
+            if !(err.is_finite() && is_finite(&y_new) && is_finite(&k_new)) {
                 // A trial that blew up: shrink hard and retry.
                 self.stats.rejected += 1;
                 last_rejected = true;
-                h *= FAC_MIN;
+                h *= T::FAC_MIN;
                 continue;
             }
 
             let log_err = err.max(1e-300).ln();
             if err <= 1.0 {
                 self.stats.steps += 1;
-                let fac = ((EXPO1 * log_err - BETA * self.memory.log_previous_error).exp()
+                let fac = ((T::EXPONENT * log_err - T::BETA * self.memory.log_previous_error)
+                    .exp()
                     / SAFETY)
-                    .clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+                    .clamp(1.0 / T::FAC_MAX, 1.0 / T::FAC_MIN);
                 let mut h_next = h / fac;
                 if last_rejected {
                     h_next = h_next.min(h);
@@ -350,7 +325,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
                 last_rejected = false;
                 t = t_new;
                 y = y_new;
-                k1 = k7;
+                k1 = k_new;
                 h = h_next.min(self.settings.max_step);
                 if landing {
                     *state = y;
@@ -361,7 +336,7 @@ impl<const N: usize> Integrator<N> for DormandPrince<N> {
             } else {
                 self.stats.rejected += 1;
                 last_rejected = true;
-                h /= ((EXPO1 * log_err).exp() / SAFETY).min(1.0 / FAC_MIN);
+                h /= ((T::EXPONENT * log_err).exp() / SAFETY).min(1.0 / T::FAC_MIN);
             }
         }
     }
@@ -460,6 +435,68 @@ mod tests {
         let (e1, e2) = (error(20), error(40));
         let order = (e1 / e2).log2();
         assert!((4.7..5.3).contains(&order), "order {order}: {e1:e}, {e2:e}");
+    }
+
+    #[test]
+    fn dop853_fixed_step_error_shows_eighth_order() {
+        let osc = LinearOscillator {
+            omega: 2.0 * std::f64::consts::PI,
+            zeta: 0.1,
+        };
+        let error = |steps: u32| {
+            let h = 1.0 / f64::from(steps);
+            let mut dp = DormandPrince853::<1>::new(AdaptiveSettings {
+                rtol: 0.0,
+                atol_position: 1e10,
+                atol_velocity: 1e10,
+                max_step: h,
+            });
+            dp.memory.next_step = h;
+            let mut y = MotionState { q: [1.0], v: [0.0] };
+            let mut budget = u64::MAX;
+            for k in 0..steps {
+                let (a, b) = (f64::from(k) * h, f64::from(k + 1) * h);
+                dp.integrate(&osc, a, b, &mut y, &mut budget).unwrap();
+            }
+            assert_eq!(dp.stats.steps, u64::from(steps));
+            assert_eq!(dp.stats.rhs_evaluations, 12 * u64::from(steps) + 1);
+            (y.q[0] - osc.exact(1.0).0).abs()
+        };
+        let (e1, e2) = (error(8), error(16));
+        let order = (e1 / e2).log2();
+        assert!((7.5..8.7).contains(&order), "order {order}: {e1:e}, {e2:e}");
+    }
+
+    #[test]
+    fn dop853_meets_tolerances_with_fewer_steps_than_dopri5_when_tight() {
+        let osc = LinearOscillator {
+            omega: 2.0 * std::f64::consts::PI * 50.0,
+            zeta: 0.05,
+        };
+        let settings = AdaptiveSettings {
+            rtol: 1e-10,
+            atol_position: 1e-13,
+            atol_velocity: 1e-13 * osc.omega,
+            max_step: f64::INFINITY,
+        };
+        let mut steps = Vec::new();
+        for eighth in [false, true] {
+            let mut y = MotionState { q: [1.0], v: [0.0] };
+            let mut budget = u64::MAX;
+            let stats = if eighth {
+                let mut dp = DormandPrince853::<1>::new(settings);
+                dp.integrate(&osc, 0.0, 0.2, &mut y, &mut budget).unwrap();
+                dp.stats
+            } else {
+                let mut dp = DormandPrince::<1>::new(settings);
+                dp.integrate(&osc, 0.0, 0.2, &mut y, &mut budget).unwrap();
+                dp.stats
+            };
+            let err = (y.q[0] - osc.exact(0.2).0).abs();
+            assert!(err < 1e-8, "eighth {eighth}: error {err:e}");
+            steps.push(stats.steps);
+        }
+        assert!(steps[1] * 2 < steps[0], "DOPRI5 {} vs DOP853 {} steps", steps[0], steps[1]);
     }
 
     #[test]

@@ -6,9 +6,11 @@
 //! which always ends exactly on the requested time.
 
 pub mod adaptive;
+pub mod dop853;
+pub mod dopri5;
 pub mod newmark;
 
-pub use adaptive::{AdaptiveMemory, DormandPrince};
+pub use adaptive::{Adaptive, AdaptiveMemory, AdaptiveSettings, DormandPrince, DormandPrince853};
 pub use newmark::Newmark;
 
 use nalgebra::SMatrix;
