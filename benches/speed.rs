@@ -8,7 +8,8 @@ use std::time::Instant;
 
 use bearing::model::cases::{relative_acceleration_error, run_sampled, CWRU_SAMPLE_RATE};
 use bearing::model::{
-    rpm_to_rad_per_s, BearingParams, Inputs, Outputs, Simulation, SimulationSettings, SolverStats,
+    rpm_to_rad_per_s, AdaptiveMethod, BearingParams, Inputs, Outputs, Simulation,
+    SimulationSettings, SolverStats,
 };
 
 #[path = "../tests/common/mod.rs"]
@@ -85,7 +86,11 @@ fn thread_cpu_seconds() -> f64 {
     ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
 }
 
-fn simulate(inputs: Inputs, tolerance: f64) -> (Vec<Outputs>, SolverStats, f64) {
+fn simulate(
+    inputs: Inputs,
+    tolerance: f64,
+    method: AdaptiveMethod,
+) -> (Vec<Outputs>, SolverStats, f64) {
     let mut best = f64::INFINITY;
     let mut wall_best = f64::INFINITY;
     let mut result = None;
@@ -97,6 +102,7 @@ fn simulate(inputs: Inputs, tolerance: f64) -> (Vec<Outputs>, SolverStats, f64) 
             inputs,
             SimulationSettings {
                 tolerance,
+                adaptive_method: method,
                 ..Default::default()
             },
             0.0,
@@ -123,13 +129,13 @@ fn simulate(inputs: Inputs, tolerance: f64) -> (Vec<Outputs>, SolverStats, f64) 
     (out, stats, best)
 }
 
-fn report(name: &str, inputs: Inputs, target_ms: f64) -> f64 {
-    let (reference, _, _) = simulate(inputs, 1e-10);
-    let (out, stats, seconds) = simulate(inputs, SimulationSettings::default().tolerance);
+fn report(name: &str, inputs: Inputs, method: AdaptiveMethod, target_ms: f64) -> f64 {
+    let (reference, _, _) = simulate(inputs, 1e-10, method);
+    let (out, stats, seconds) = simulate(inputs, SimulationSettings::default().tolerance, method);
     let error = relative_acceleration_error(&out, &reference);
     let ms = seconds * 1e3;
     println!(
-        "{name}: {ms:.2} ms CPU per simulated second ({:.0}x real time; target <= {target_ms} ms: {}), \
+        "{name}, {method:?}: {ms:.2} ms CPU per simulated second ({:.0}x real time; target <= {target_ms} ms: {}), \
          {} steps, {} rejected, {} rhs evaluations ({:.1} ns each), ax error {error:.2e} of max|ax|",
         1e3 / ms,
         if ms <= target_ms { "met" } else { "MISSED" },
@@ -149,6 +155,7 @@ fn main() {
     let native = report(
         "native case 1 (1797 rpm, 300 N, W = 0.1778 mm)",
         Inputs::default(),
+        AdaptiveMethod::DormandPrince5,
         5.0,
     );
     report(
@@ -158,6 +165,24 @@ fn main() {
             defect_width: 2e-3,
             ..Inputs::default()
         },
+        AdaptiveMethod::DormandPrince5,
+        50.0,
+    );
+    // The alternative pair, for comparison (not the default: see AdaptiveMethod's docs).
+    report(
+        "native case 1",
+        Inputs::default(),
+        AdaptiveMethod::DormandPrince853,
+        5.0,
+    );
+    report(
+        "native hard case",
+        Inputs {
+            shaft_speed: rpm_to_rad_per_s(15_500.0),
+            defect_width: 2e-3,
+            ..Inputs::default()
+        },
+        AdaptiveMethod::DormandPrince853,
         50.0,
     );
     let abi = through_the_c_abi();

@@ -1,10 +1,11 @@
 //! Issue 5, target 4: no heap allocation inside fmi2DoStep or fmi2GetReal in steady state, and an
-//! instance's memory under 64 KiB, measured with a counting global allocator. One test in this
-//! binary, so no other test thread allocates while it counts.
+//! instance's memory under 64 KiB, measured with a counting global allocator that counts only
+//! the test's own thread (the harness's threads allocate on their own schedule).
 
 mod common;
 
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicIsize, AtomicUsize, Ordering};
 
 use bearing::fmi2::bearing::variables::vr;
@@ -18,19 +19,33 @@ struct Counting;
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 static LIVE_BYTES: AtomicIsize = AtomicIsize::new(0);
 
+thread_local! {
+    static COUNTED: Cell<bool> = const { Cell::new(false) };
+}
+
+fn counted() -> bool {
+    COUNTED.try_with(Cell::get).unwrap_or(false)
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        LIVE_BYTES.fetch_add(layout.size() as isize, Ordering::SeqCst);
+        if counted() {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+            LIVE_BYTES.fetch_add(layout.size() as isize, Ordering::SeqCst);
+        }
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        LIVE_BYTES.fetch_sub(layout.size() as isize, Ordering::SeqCst);
+        if counted() {
+            LIVE_BYTES.fetch_sub(layout.size() as isize, Ordering::SeqCst);
+        }
         unsafe { System.dealloc(ptr, layout) }
     }
     unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        LIVE_BYTES.fetch_add(new_size as isize - layout.size() as isize, Ordering::SeqCst);
+        if counted() {
+            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+            LIVE_BYTES.fetch_add(new_size as isize - layout.size() as isize, Ordering::SeqCst);
+        }
         unsafe { System.realloc(ptr, layout, new_size) }
     }
 }
@@ -60,6 +75,7 @@ const OUTPUTS: [u32; 17] = [
 
 #[test]
 fn steady_state_steps_do_not_allocate_and_an_instance_is_small() {
+    COUNTED.with(|c| c.set(true));
     let live_before = LIVE_BYTES.load(Ordering::SeqCst);
     // Debug logging off, as in production runs: a logged call formats its message.
     let fmu = Fmu::<BearingFmu>::with(bearing::fmi2::bearing::variables::GUID, false)

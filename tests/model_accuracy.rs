@@ -3,7 +3,7 @@
 //! reference.
 
 use bearing::model::cases::{cases, relative_acceleration_error, Case, CWRU_SAMPLE_RATE};
-use bearing::model::{Outputs, SimulationSettings, SolverKind};
+use bearing::model::{AdaptiveMethod, Outputs, SimulationSettings, SolverKind};
 
 fn run(case: &Case, settings: SimulationSettings) -> Vec<Outputs> {
     case.run(settings, CWRU_SAMPLE_RATE)
@@ -24,17 +24,32 @@ fn adaptive(case: &Case, tolerance: f64) -> Vec<Outputs> {
 /// converged solution over the first 0.1 s, for every case.
 #[test]
 fn adaptive_default_tolerance_meets_the_accuracy_target_on_all_cases() {
-    let mut report = String::new();
-    let mut worst: f64 = 0.0;
-    for case in cases() {
-        let reference = adaptive(&case, 1e-10);
-        let default = adaptive(&case, SimulationSettings::default().tolerance);
-        let err = relative_acceleration_error(&default, &reference);
-        report += &format!("case {}: {err:.2e}; ", case.number);
-        worst = worst.max(err);
+    for method in [
+        AdaptiveMethod::DormandPrince5,
+        AdaptiveMethod::DormandPrince853,
+    ] {
+        let mut report = String::new();
+        let mut worst: f64 = 0.0;
+        for case in cases() {
+            let with = |tolerance: f64| {
+                run(
+                    &case,
+                    SimulationSettings {
+                        tolerance,
+                        adaptive_method: method,
+                        ..case.settings
+                    },
+                )
+            };
+            let reference = with(1e-10);
+            let default = with(SimulationSettings::default().tolerance);
+            let err = relative_acceleration_error(&default, &reference);
+            report += &format!("case {}: {err:.2e}; ", case.number);
+            worst = worst.max(err);
+        }
+        println!("{method:?}, relative ax error at tolerance 1e-6: {report}");
+        assert!(worst < 1e-3, "{method:?}: {report}");
     }
-    println!("relative ax error at tolerance 1e-6: {report}");
-    assert!(worst < 1e-3, "{report}");
 }
 
 #[test]

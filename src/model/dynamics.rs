@@ -488,6 +488,11 @@ impl<'a> StepSystem<'a> {
         }
     }
 
+    /// Start time of the step \[s\].
+    pub fn start_time(&self) -> f64 {
+        self.start_time
+    }
+
     /// (θ_s, θ_c) at time t \[rad\].
     #[inline]
     pub fn angles(&self, t: f64) -> (f64, f64) {

@@ -13,7 +13,7 @@ pub use crate::solver::SolverStats;
 pub use kinematics::{characteristic_frequencies, CharacteristicFrequencies};
 pub use params::{rad_per_s_to_rpm, rpm_to_rad_per_s, BearingParams, Inputs};
 pub use simulation::{
-    Outputs, Simulation, SimulationError, SimulationSettings, Snapshot, SolverKind,
+    AdaptiveMethod, Outputs, Simulation, SimulationError, SimulationSettings, Snapshot, SolverKind,
 };
 pub use stiffness::contact_stiffness;
 

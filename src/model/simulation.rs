@@ -7,9 +7,10 @@ use thiserror::Error;
 use super::dynamics::{BearingModel, StepSystem};
 use super::kinematics::characteristic_frequencies;
 use super::{BearingParams, Inputs, ModelError};
-use crate::solver::adaptive::AdaptiveSettings;
+use crate::solver::adaptive::{Adaptive, AdaptiveSettings, Tableau};
 use crate::solver::{
-    AdaptiveMemory, DormandPrince, Integrator, MotionState, Newmark, SolverError, SolverStats,
+    AdaptiveMemory, DormandPrince, DormandPrince853, Integrator, MotionState, Newmark, SolverError,
+    SolverStats,
 };
 
 /// Which integrator advances the simulation.
@@ -38,11 +39,26 @@ impl SolverKind {
     }
 }
 
+/// Which embedded pair the adaptive solver uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum AdaptiveMethod {
+    /// Dormand–Prince 5(4): the default. Measured on 1 s at 12 kHz, tolerance 1e-6: case 1 in
+    /// 220k evaluations (ax error 1.5e-5 of its peak); 15,500 rpm with W = 2 mm in 452k (1.4e-4).
+    #[default]
+    DormandPrince5,
+    /// Dormand–Prince 8(5,3): 160k evaluations on case 1 (2.9e-5), but 522k with 41 % of its
+    /// steps rejected at 15,500 rpm, W = 2 mm, and an error of 9.4e-4 of the peak there: the
+    /// impacts of a wide defect are too rough for an eighth-order method.
+    DormandPrince853,
+}
+
 /// How the simulation is integrated. All in one `Copy` struct; defaults in one place.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SimulationSettings {
     /// Integrator. Default adaptive.
     pub solver: SolverKind,
+    /// Embedded pair of the adaptive integrator (not an FMI variable). Default Dormand–Prince 5(4).
+    pub adaptive_method: AdaptiveMethod,
     /// Relative tolerance of the adaptive solver \[-\]. Default 1e-6.
     pub tolerance: f64,
     /// Fixed step of Newmark-β \[s\]. Default 1e-6.
@@ -58,6 +74,7 @@ impl Default for SimulationSettings {
     fn default() -> Self {
         Self {
             solver: SolverKind::Adaptive,
+            adaptive_method: AdaptiveMethod::DormandPrince5,
             tolerance: 1e-6,
             newmark_step: 1e-6,
             start_at_equilibrium: true,
@@ -189,6 +206,7 @@ impl SimulationError {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 enum SolverState {
     Adaptive(DormandPrince<2>),
+    Adaptive853(DormandPrince853<2>),
     Newmark(Newmark),
 }
 
@@ -251,7 +269,14 @@ impl Simulation {
             [0.0, 0.0]
         };
         let solver = match settings.solver {
-            SolverKind::Adaptive => SolverState::Adaptive(DormandPrince::new(settings.adaptive())),
+            SolverKind::Adaptive => match settings.adaptive_method {
+                AdaptiveMethod::DormandPrince5 => {
+                    SolverState::Adaptive(DormandPrince::new(settings.adaptive()))
+                }
+                AdaptiveMethod::DormandPrince853 => {
+                    SolverState::Adaptive853(DormandPrince853::new(settings.adaptive()))
+                }
+            },
             SolverKind::Newmark => SolverState::Newmark(Newmark::new(settings.newmark_step)),
         };
         Ok(Self {
@@ -317,8 +342,10 @@ impl Simulation {
             self.model.set_defect_width(inputs.defect_width)?;
         }
         self.inputs = inputs;
-        if let SolverState::Adaptive(dp) = &mut self.solver {
-            dp.invalidate();
+        match &mut self.solver {
+            SolverState::Adaptive(dp) => dp.invalidate(),
+            SolverState::Adaptive853(dp) => dp.invalidate(),
+            SolverState::Newmark(_) => {}
         }
         Ok(())
     }
@@ -331,8 +358,10 @@ impl Simulation {
         };
         settings.validate()?;
         self.settings = settings;
-        if let SolverState::Adaptive(dp) = &mut self.solver {
-            dp.settings = settings.adaptive();
+        match &mut self.solver {
+            SolverState::Adaptive(dp) => dp.settings = settings.adaptive(),
+            SolverState::Adaptive853(dp) => dp.settings = settings.adaptive(),
+            SolverState::Newmark(_) => {}
         }
         Ok(())
     }
@@ -361,17 +390,10 @@ impl Simulation {
         let mut budget = cap;
         let result = match &mut self.solver {
             SolverState::Adaptive(dp) => {
-                let mut t_a = self.time;
-                let mut result = Ok(());
-                for t_event in system.defect_events(t_end) {
-                    result = dp.integrate(&system, t_a, t_event, &mut self.motion, &mut budget);
-                    if result.is_err() {
-                        break;
-                    }
-                    t_a = t_event;
-                }
-                result
-                    .and_then(|()| dp.integrate(&system, t_a, t_end, &mut self.motion, &mut budget))
+                integrate_between_events(dp, &system, &mut self.motion, t_end, &mut budget)
+            }
+            SolverState::Adaptive853(dp) => {
+                integrate_between_events(dp, &system, &mut self.motion, t_end, &mut budget)
             }
             SolverState::Newmark(nm) => {
                 nm.integrate(&system, self.time, t_end, &mut self.motion, &mut budget)
@@ -433,6 +455,7 @@ impl Simulation {
     pub fn solver_stats(&self) -> SolverStats {
         match &self.solver {
             SolverState::Adaptive(dp) => dp.stats(),
+            SolverState::Adaptive853(dp) => dp.stats(),
             SolverState::Newmark(nm) => Integrator::<2>::stats(nm),
         }
     }
@@ -473,7 +496,14 @@ impl Simulation {
         }
         let consistent = match (&s.solver, s.settings.solver) {
             (SolverState::Adaptive(dp), SolverKind::Adaptive) => {
-                dp.settings == s.settings.adaptive() && memory_is_sane(&dp.memory)
+                s.settings.adaptive_method == AdaptiveMethod::DormandPrince5
+                    && dp.settings == s.settings.adaptive()
+                    && memory_is_sane(&dp.memory)
+            }
+            (SolverState::Adaptive853(dp), SolverKind::Adaptive) => {
+                s.settings.adaptive_method == AdaptiveMethod::DormandPrince853
+                    && dp.settings == s.settings.adaptive()
+                    && memory_is_sane(&dp.memory)
             }
             (SolverState::Newmark(nm), SolverKind::Newmark) => nm.step == s.settings.newmark_step,
             _ => false,
@@ -498,6 +528,23 @@ impl Simulation {
             solver: s.solver,
         })
     }
+}
+
+/// Integrates the adaptive method over one communication step, landing on every defect entry
+/// and exit inside it (kinks of the excitation).
+fn integrate_between_events<T: Tableau>(
+    integrator: &mut Adaptive<2, T>,
+    system: &StepSystem,
+    motion: &mut MotionState<2>,
+    t_end: f64,
+    budget: &mut u64,
+) -> Result<(), SolverError> {
+    let mut t_a = system.start_time();
+    for t_event in system.defect_events(t_end) {
+        integrator.integrate(system, t_a, t_event, motion, budget)?;
+        t_a = t_event;
+    }
+    integrator.integrate(system, t_a, t_end, motion, budget)
 }
 
 fn memory_is_sane(m: &AdaptiveMemory<2>) -> bool {

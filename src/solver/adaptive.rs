@@ -496,7 +496,12 @@ mod tests {
             assert!(err < 1e-8, "eighth {eighth}: error {err:e}");
             steps.push(stats.steps);
         }
-        assert!(steps[1] * 2 < steps[0], "DOPRI5 {} vs DOP853 {} steps", steps[0], steps[1]);
+        assert!(
+            steps[1] * 2 < steps[0],
+            "DOPRI5 {} vs DOP853 {} steps",
+            steps[0],
+            steps[1]
+        );
     }
 
     #[test]
