@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# The tests: every cargo test of the workspace, the panic-guard tests with the test-only
+# `panic-test` feature, then the fmpy tests of target/fmu/bearing.fmu (tests/python) in the
+# project-local .venv. Needs only the Rust toolchain and python3.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+scripts/venv.sh
+
+echo "== cargo test --workspace" >&2
+cargo test --workspace
+
+echo "== cargo test --features panic-test --test fmi_panic (the panic guard on the real FMU)" >&2
+cargo test --features panic-test --test fmi_panic
+# The same feature's cdylib for the fmpy panic test; kept apart so it never lands in the FMU.
+cargo build --lib --features panic-test
+mkdir -p target/panic-test
+cp target/debug/libbearing.so target/panic-test/bearing.so
+
+echo "== building target/fmu/bearing.fmu (release)" >&2
+cargo run -q -p bearing-packaging
+
+echo "== fmpy tests (tests/python)" >&2
+BEARING_PANIC_TEST_LIB="$PWD/target/panic-test/bearing.so" .venv/bin/python -m pytest tests/python -q "$@"
