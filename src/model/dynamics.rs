@@ -26,8 +26,10 @@ pub struct BearingModel {
     offset_sin: [f64; MAX_BALLS],
     /// 2π(i−1)/Z \[rad\].
     offset_angle: [f64; MAX_BALLS],
-    /// Angular pitch 2π/Z \[rad\].
-    pitch: f64,
+    /// Balls per radian, Z/2π \[1/rad\].
+    balls_per_radian: f64,
+    /// Balls that can be inside the defect at once, plus one (see `for_each_defect_ball`).
+    defect_candidates: usize,
     /// Cage speed / shaft speed, (1 − γ)/2 \[-\].
     cage_ratio: f64,
     defect: DefectGeometry,
@@ -121,7 +123,8 @@ impl BearingModel {
             offset_cos,
             offset_sin,
             offset_angle,
-            pitch,
+            balls_per_radian: 1.0 / pitch,
+            defect_candidates: 0,
             cage_ratio: (1.0 - diameter_ratio(&params)) / 2.0,
             defect: DefectGeometry::new(&params, 0.0),
         };
@@ -137,6 +140,9 @@ impl BearingModel {
         }
         .validate(&self.params)?;
         self.defect = DefectGeometry::new(&self.params, width);
+        // One more than fit in φ_f, for the ball whose Δ rounds across a lattice point.
+        self.defect_candidates = ((self.defect.angle * self.balls_per_radian) as usize + 2)
+            .min(self.params.ball_count as usize);
         Ok(())
     }
 
@@ -219,10 +225,8 @@ impl BearingModel {
             return;
         }
         let z = self.params.ball_count as usize;
-        let nearest = ((o.defect_delta / self.pitch) as usize).min(z - 1);
-        // One more than fit in φ_f, for the ball whose Δ rounds across a lattice point.
-        let candidates = ((self.defect.angle / self.pitch) as usize + 2).min(z);
-        for j in 0..candidates {
+        let nearest = ((o.defect_delta * self.balls_per_radian) as usize).min(z - 1);
+        for j in 0..self.defect_candidates {
             let i = if j <= nearest {
                 nearest - j
             } else {
