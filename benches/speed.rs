@@ -1,26 +1,108 @@
 //! Speed figures of issue 5 (a benchmark that prints, not a timed test):
 //! `cargo bench --bench speed`. Each figure is the best of several runs of 1 simulated second
 //! at 12 kHz output, with the solver's counters and the accuracy against a tolerance-1e-10 run.
+//! Times are the thread's CPU time (the wall clock is printed too): on a machine shared with
+//! builds the wall clock measures the neighbours.
 
 use std::time::Instant;
 
 use bearing::model::cases::{relative_acceleration_error, run_sampled, CWRU_SAMPLE_RATE};
 use bearing::model::{
-    rpm_to_rad_per_s, BearingParams, Inputs, Outputs, Simulation, SimulationSettings, SolverStats,
+    rpm_to_rad_per_s, AdaptiveMethod, BearingParams, Inputs, Outputs, Simulation,
+    SimulationSettings, SolverStats,
 };
+
+#[path = "../tests/common/mod.rs"]
+mod common;
+
+use bearing::fmi2::bearing::variables::{vr, GUID};
+use bearing::fmi2::bearing::{fmi2DoStep, fmi2GetReal, BearingFmu};
+use bearing::fmi2::types::{fmi2Status, fmi2True};
 
 const REPEATS: usize = 7;
 
-fn simulate(inputs: Inputs, tolerance: f64) -> (Vec<Outputs>, SolverStats, f64) {
+/// The Real outputs read after every step.
+const OUTPUTS: [u32; 17] = [
+    vr::X,
+    vr::Y,
+    vr::VX,
+    vr::VY,
+    vr::AX,
+    vr::AY,
+    vr::CONTACT_FORCE_X,
+    vr::CONTACT_FORCE_Y,
+    vr::CONTACT_FORCE,
+    vr::MAX_BALL_LOAD,
+    vr::DEFECT_EXCITATION,
+    vr::SHAFT_ANGLE,
+    vr::CAGE_ANGLE,
+    vr::BPFI,
+    vr::BPFO,
+    vr::FTF,
+    vr::BSF,
+];
+
+/// Best thread CPU time \[s\] of 12,000 fmi2DoStep of 1/12,000 s, each followed by fmi2GetReal of
+/// the 17 Real outputs, through the exported C functions in-process (defaults: case 1).
+fn through_the_c_abi() -> f64 {
     let mut best = f64::INFINITY;
+    for _ in 0..REPEATS {
+        let Ok(fmu) = common::Fmu::<BearingFmu>::with(GUID, false) else {
+            panic!("fmi2Instantiate refused");
+        };
+        assert_eq!(fmu.setup(None, 0.0, None), fmi2Status::fmi2OK);
+        assert_eq!(fmu.enter(), fmi2Status::fmi2OK);
+        assert_eq!(fmu.exit(), fmi2Status::fmi2OK);
+        let mut values = [0.0; OUTPUTS.len()];
+        let h = 1.0 / CWRU_SAMPLE_RATE;
+        let start = thread_cpu_seconds();
+        for k in 0..12_000 {
+            // SAFETY: a live instance, arrays of the stated lengths.
+            unsafe {
+                assert_eq!(
+                    fmi2DoStep(fmu.c, k as f64 * h, h, fmi2True),
+                    fmi2Status::fmi2OK
+                );
+                assert_eq!(
+                    fmi2GetReal(fmu.c, OUTPUTS.as_ptr(), OUTPUTS.len(), values.as_mut_ptr()),
+                    fmi2Status::fmi2OK
+                );
+            }
+        }
+        best = best.min(thread_cpu_seconds() - start);
+        assert!(values[4].is_finite());
+    }
+    best
+}
+
+/// CPU time of this thread \[s\]: on a shared machine it is less disturbed than the wall clock.
+fn thread_cpu_seconds() -> f64 {
+    let mut ts = libc::timespec {
+        tv_sec: 0,
+        tv_nsec: 0,
+    };
+    // SAFETY: clock_gettime writes one timespec through a valid pointer.
+    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
+
+fn simulate(
+    inputs: Inputs,
+    tolerance: f64,
+    method: AdaptiveMethod,
+) -> (Vec<Outputs>, SolverStats, f64) {
+    let mut best = f64::INFINITY;
+    let mut wall_best = f64::INFINITY;
     let mut result = None;
     for _ in 0..REPEATS {
         let start = Instant::now();
+        let cpu_start = thread_cpu_seconds();
         let mut sim = Simulation::new(
             BearingParams::default(),
             inputs,
             SimulationSettings {
                 tolerance,
+                adaptive_method: method,
                 ..Default::default()
             },
             0.0,
@@ -28,23 +110,32 @@ fn simulate(inputs: Inputs, tolerance: f64) -> (Vec<Outputs>, SolverStats, f64) 
         .expect("valid case");
         let out = run_sampled(&mut sim, 1.0 / CWRU_SAMPLE_RATE, 12_000, |_| inputs)
             .expect("run completes");
-        best = best.min(start.elapsed().as_secs_f64());
+        let cpu = thread_cpu_seconds() - cpu_start;
+        wall_best = wall_best.min(start.elapsed().as_secs_f64());
+        best = best.min(cpu);
         result = Some((out, sim.solver_stats()));
         if tolerance < 1e-9 {
             break;
         }
     }
     let (out, stats) = result.expect("at least one run");
+    if tolerance >= 1e-9 {
+        println!(
+            "  (best wall-clock {:.2} ms, best thread CPU {:.2} ms)",
+            wall_best * 1e3,
+            best * 1e3
+        );
+    }
     (out, stats, best)
 }
 
-fn report(name: &str, inputs: Inputs, target_ms: f64) {
-    let (reference, _, _) = simulate(inputs, 1e-10);
-    let (out, stats, seconds) = simulate(inputs, SimulationSettings::default().tolerance);
+fn report(name: &str, inputs: Inputs, method: AdaptiveMethod, target_ms: f64) -> f64 {
+    let (reference, _, _) = simulate(inputs, 1e-10, method);
+    let (out, stats, seconds) = simulate(inputs, SimulationSettings::default().tolerance, method);
     let error = relative_acceleration_error(&out, &reference);
     let ms = seconds * 1e3;
     println!(
-        "{name}: {ms:.2} ms per simulated second ({:.0}x real time; target <= {target_ms} ms: {}), \
+        "{name}, {method:?}: {ms:.2} ms CPU per simulated second ({:.0}x real time; target <= {target_ms} ms: {}), \
          {} steps, {} rejected, {} rhs evaluations ({:.1} ns each), ax error {error:.2e} of max|ax|",
         1e3 / ms,
         if ms <= target_ms { "met" } else { "MISSED" },
@@ -53,6 +144,7 @@ fn report(name: &str, inputs: Inputs, target_ms: f64) {
         stats.rhs_evaluations,
         seconds * 1e9 / stats.rhs_evaluations as f64,
     );
+    seconds
 }
 
 fn main() {
@@ -60,9 +152,10 @@ fn main() {
         "bearing speed benchmark, {} cores available, one core used",
         std::thread::available_parallelism().map_or(1, |n| n.get())
     );
-    report(
+    let native = report(
         "native case 1 (1797 rpm, 300 N, W = 0.1778 mm)",
         Inputs::default(),
+        AdaptiveMethod::DormandPrince5,
         5.0,
     );
     report(
@@ -72,6 +165,32 @@ fn main() {
             defect_width: 2e-3,
             ..Inputs::default()
         },
+        AdaptiveMethod::DormandPrince5,
         50.0,
+    );
+    // The alternative pair, for comparison (not the default: see AdaptiveMethod's docs).
+    report(
+        "native case 1",
+        Inputs::default(),
+        AdaptiveMethod::DormandPrince853,
+        5.0,
+    );
+    report(
+        "native hard case",
+        Inputs {
+            shaft_speed: rpm_to_rad_per_s(15_500.0),
+            defect_width: 2e-3,
+            ..Inputs::default()
+        },
+        AdaptiveMethod::DormandPrince853,
+        50.0,
+    );
+    let abi = through_the_c_abi();
+    let ratio = abi / native;
+    println!(
+        "through the C ABI, case 1: 12,000 fmi2DoStep + fmi2GetReal(17 outputs): {:.2} ms CPU, \
+         {ratio:.3}x the native figure (target <= 1.2x: {})",
+        abi * 1e3,
+        if ratio <= 1.2 { "met" } else { "MISSED" }
     );
 }

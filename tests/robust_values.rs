@@ -10,6 +10,7 @@ use std::ptr;
 
 use bearing::fmi2::bearing::variables::vr;
 use bearing::fmi2::machine::MachineState;
+use bearing::fmi2::variable::number;
 use bearing::fmi2::{Causality, Kind, Variability};
 use robust_support::*;
 
@@ -134,7 +135,7 @@ fn values_outside_min_max_are_refused() {
                         f64::from_bits(limit.to_bits() + 1)
                     };
                     assert!(if below { x < limit } else { x > limit }, "{x} {limit}");
-                    (f.set_real(&[v.value_reference], &[x]), x.to_string())
+                    (f.set_real(&[v.value_reference], &[x]), number(x))
                 }
                 Kind::Integer => {
                     let x = limit as i32 + if below { -1 } else { 1 };
