@@ -1,0 +1,303 @@
+//! Serialized FMU states that are not what fmi2SerializeFMUstate wrote: empty, every truncation,
+//! every single-bit flip, wrong versions, trailing bytes, another FMU's GUID, foreign and random
+//! bytes. Each is refused by fmi2DeSerializeFMUstate with fmi2Error and a logged reason, and
+//! neither the instance nor the FMU state it was asked to overwrite changes. Then property tests
+//! (the in-suite version of fuzz/fuzz_targets/deserialize_state.rs): arbitrary bytes, and mutated
+//! bodies re-wrapped with a correct header and checksum so that they reach the decoder and the
+//! model's validation; whatever is accepted must then step without crash or hang.
+
+mod robust_support;
+
+use std::ptr;
+
+use bearing::fmi2::bearing::variables::{vr, GUID};
+use bearing::fmi2::machine::MachineState;
+use bearing::fmi2::state::{crc32, FORMAT_VERSION, HEADER_LEN, MAGIC, TRAILER_LEN};
+use proptest::prelude::*;
+use robust_support::*;
+
+const H: f64 = 1.0 / 12000.0;
+
+/// An instance after 5 steps with a defect under way, a state saved there and its bytes.
+fn saved_run() -> (Fmu, fmi2FMUstate, Vec<u8>) {
+    let f = Fmu::initialized("bytes", None, &[(vr::LOAD_X, 500.0)]);
+    for k in 0..5 {
+        f.ok(f.do_step(k as f64 * H, H), "step");
+    }
+    let state = f.get_state();
+    let bytes = f.serialize(state);
+    (f, state, bytes)
+}
+
+/// Header, body and checksum around `body`, as fmi2SerializeFMUstate writes them.
+fn wrap(body: &[u8]) -> Vec<u8> {
+    let mut bytes = Vec::with_capacity(HEADER_LEN + body.len() + TRAILER_LEN);
+    bytes.extend_from_slice(&MAGIC);
+    bytes.extend_from_slice(&FORMAT_VERSION.to_le_bytes());
+    bytes.extend_from_slice(&0u16.to_le_bytes());
+    bytes.extend_from_slice(&(body.len() as u64).to_le_bytes());
+    bytes.extend_from_slice(body);
+    let crc = crc32(&bytes);
+    bytes.extend_from_slice(&crc.to_le_bytes());
+    bytes
+}
+
+fn body(bytes: &[u8]) -> &[u8] {
+    &bytes[HEADER_LEN..bytes.len() - TRAILER_LEN]
+}
+
+/// Asserts that `bad` is refused, naming `reason`, with the instance and the target state
+/// (`slot`, overwritten only on success) unchanged.
+fn assert_bytes_refused(f: &Fmu, slot: fmi2FMUstate, bad: &[u8], reason: &str) {
+    let before = f.fingerprint();
+    let slot_before = f.serialize(slot);
+    let mut target = slot;
+    f.log.clear();
+    let s = f.deserialize(bad, &mut target);
+    let m = assert_refused(
+        f,
+        &before,
+        s,
+        "fmi2DeSerializeFMUstate",
+        &["FMU state refused", reason],
+    );
+    assert_eq!(target, slot, "{m}");
+    assert!(
+        f.serialize(slot) == slot_before,
+        "the target state changed: {m}"
+    );
+}
+
+#[test]
+fn a_round_trip_restores_and_continues_bit_identically() {
+    let (f, mut state, bytes) = saved_run();
+    let other = Fmu::new("other");
+    let mut restored: fmi2FMUstate = ptr::null_mut();
+    other.ok(other.deserialize(&bytes, &mut restored), "deserialize");
+    other.ok(other.set_state(restored), "set state");
+    for k in 5..10 {
+        f.ok(f.do_step(k as f64 * H, H), "step");
+        other.ok(other.do_step(k as f64 * H, H), "step");
+        assert_eq!(f.output_bits(), other.output_bits());
+    }
+    other.ok(other.free_state(&mut restored), "free");
+    f.ok(f.free_state(&mut state), "free");
+}
+
+#[test]
+fn empty_truncated_and_extended_bytes_are_refused() {
+    let (f, mut state, bytes) = saved_run();
+    assert_bytes_refused(&f, state, &[], "empty");
+    // NULL with size 0 is an empty byte string too.
+    let before = f.fingerprint();
+    let mut target = state;
+    let s = unsafe { fmu::fmi2DeSerializeFMUstate(f.c, ptr::null(), 0, &mut target) };
+    assert_refused(&f, &before, s, "fmi2DeSerializeFMUstate", &["empty"]);
+    for n in 1..bytes.len() {
+        let reason = if n < HEADER_LEN + TRAILER_LEN {
+            "truncated"
+        } else {
+            "length mismatch"
+        };
+        assert_bytes_refused(&f, state, &bytes[..n], reason);
+    }
+    let mut longer = bytes.clone();
+    longer.push(0);
+    assert_bytes_refused(&f, state, &longer, "length mismatch");
+    // The instance, in the error state after all that, recovers from the saved state.
+    f.ok(f.set_state(state), "fmi2SetFMUstate");
+    assert_eq!(f.machine_state(), MachineState::StepComplete);
+    f.ok(f.free_state(&mut state), "free");
+}
+
+#[test]
+fn every_single_bit_flip_is_refused() {
+    let (f, mut state, bytes) = saved_run();
+    for bit in 0..bytes.len() * 8 {
+        let mut bad = bytes.clone();
+        bad[bit / 8] ^= 1 << (bit % 8);
+        let reason = match bit / 8 {
+            0..=7 => "not a serialized FMU state",
+            8..=9 => "format version",
+            10..=11 => "reserved",
+            12..=19 => "length mismatch",
+            _ => "checksum mismatch",
+        };
+        assert_bytes_refused(&f, state, &bad, reason);
+    }
+    eprintln!("{} single-bit flips refused", bytes.len() * 8);
+    f.ok(f.free_state(&mut state), "free");
+}
+
+#[test]
+fn other_versions_are_refused_even_with_a_valid_checksum() {
+    let (f, mut state, bytes) = saved_run();
+    for version in [0u16, FORMAT_VERSION + 1, u16::MAX] {
+        let mut bad = bytes.clone();
+        bad[8..10].copy_from_slice(&version.to_le_bytes());
+        let at = bad.len() - TRAILER_LEN;
+        let crc = crc32(&bad[..at]);
+        bad[at..].copy_from_slice(&crc.to_le_bytes());
+        assert_bytes_refused(&f, state, &bad, &format!("format version {version}"));
+    }
+    f.ok(f.free_state(&mut state), "free");
+}
+
+#[test]
+fn a_state_of_another_fmu_is_refused() {
+    let (f, mut state, bytes) = saved_run();
+    // The same bytes as saved by an FMU with another GUID (same length, valid checksum).
+    let mut other = body(&bytes).to_vec();
+    let at = other
+        .windows(GUID.len())
+        .position(|w| w == GUID.as_bytes())
+        .expect("the body holds the GUID");
+    other[at + 1] = if other[at + 1] == b'0' { b'1' } else { b'0' };
+    assert_bytes_refused(&f, state, &wrap(&other), "saved by an FMU with GUID");
+    f.ok(f.free_state(&mut state), "free");
+}
+
+#[test]
+fn foreign_bytes_are_refused() {
+    let (f, mut state, bytes) = saved_run();
+    let zip_header = b"PK\x03\x04\x14\x00\x00\x00\x08\x00rest of some zip file".to_vec();
+    let xml = b"<?xml version=\"1.0\" encoding=\"UTF-8\"?><fmiModelDescription/>".to_vec();
+    let magic_only = MAGIC.to_vec();
+    let zeros = vec![0u8; bytes.len()];
+    let ones = vec![0xFFu8; bytes.len()];
+    // A body that is not a body: valid header and checksum around garbage.
+    let garbage = wrap(&[0xAB; 64]);
+    let empty_body = wrap(&[]);
+    let cases: Vec<(&[u8], &str)> = vec![
+        (&zip_header, "not a serialized FMU state"),
+        (&xml, "not a serialized FMU state"),
+        (&magic_only, "truncated"),
+        (&zeros, "not a serialized FMU state"),
+        (&ones, "not a serialized FMU state"),
+        (&garbage, "does not decode"),
+        (&empty_body, "does not decode"),
+    ];
+    for (bad, reason) in cases {
+        assert_bytes_refused(&f, state, bad, reason);
+    }
+    let mut rng = Rng(0x5EED);
+    for _ in 0..2000 {
+        let n = rng.below(2 * bytes.len());
+        let bad: Vec<u8> = (0..n).map(|_| rng.next_u64() as u8).collect();
+        assert_bytes_refused(&f, state, &bad, "");
+    }
+    f.ok(f.free_state(&mut state), "free");
+}
+
+/// Steps an accepted state a little: every status valid, no hang.
+fn step_accepted(f: &Fmu, state: fmi2FMUstate) {
+    let _watchdog = watchdog("stepping an accepted mutated state", 60.0);
+    let s = f.set_state(state);
+    assert!(
+        matches!(s, fmi2Status::fmi2OK),
+        "{s:?} {:?}",
+        f.log.entries()
+    );
+    for _ in 0..3 {
+        let t = f.time();
+        match f.do_step(t, H) {
+            fmi2Status::fmi2OK => {}
+            fmi2Status::fmi2Discard | fmi2Status::fmi2Error => break,
+            other => panic!("{other:?}"),
+        }
+    }
+    let (s, _) = f.get_real(&OUTPUTS);
+    assert!(matches!(s, fmi2Status::fmi2OK | fmi2Status::fmi2Error));
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: env_or("ROBUST_PROPTEST_CASES", 256),
+        failure_persistence: None,
+        .. ProptestConfig::default()
+    })]
+
+    #[test]
+    fn arbitrary_bytes_never_crash(bytes in proptest::collection::vec(any::<u8>(), 0..600)) {
+        let f = Fmu::new("arbitrary");
+        let mut slot: fmi2FMUstate = ptr::null_mut();
+        let s = f.deserialize(&bytes, &mut slot);
+        prop_assert_eq!(s, fmi2Status::fmi2Error);
+        prop_assert!(slot.is_null());
+    }
+
+    /// Mutations of a real body (byte overwrites, insertions, deletions), wrapped with a correct
+    /// header and checksum: accepted or refused, and what is accepted steps safely.
+    #[test]
+    fn mutated_bodies_with_a_valid_checksum_are_refused_or_step_safely(
+        edits in proptest::collection::vec((any::<u16>(), any::<u8>(), 0u8..3), 1..6)
+    ) {
+        let (f, mut state, bytes) = saved_run();
+        let mut b = body(&bytes).to_vec();
+        for (at, value, kind) in edits {
+            let at = usize::from(at) % (b.len() + 1);
+            match kind {
+                0 if at < b.len() => b[at] = value,
+                1 => b.insert(at, value),
+                _ if at < b.len() => { b.remove(at); }
+                _ => {}
+            }
+        }
+        let wrapped = wrap(&b);
+        let before = f.fingerprint();
+        let mut fresh: fmi2FMUstate = ptr::null_mut();
+        match f.deserialize(&wrapped, &mut fresh) {
+            fmi2Status::fmi2OK => {
+                prop_assert!(!fresh.is_null());
+                step_accepted(&f, fresh);
+                f.free_state(&mut fresh);
+            }
+            fmi2Status::fmi2Error => {
+                prop_assert!(fresh.is_null());
+                prop_assert!(f.fingerprint() == before);
+                prop_assert!(f.log.last_error().starts_with("fmi2DeSerializeFMUstate: FMU state refused"));
+            }
+            other => prop_assert!(false, "{:?}", other),
+        }
+        f.free_state(&mut state);
+    }
+}
+
+/// Every byte of a real body overwritten with each of four values, re-wrapped with a valid
+/// checksum: refused, or accepted and stepping safely.
+#[test]
+fn every_body_byte_overwritten_and_rechecksummed_is_refused_or_steps_safely() {
+    let (f, mut state, bytes) = saved_run();
+    let original = body(&bytes).to_vec();
+    let (mut accepted, mut refused) = (0, 0);
+    let started = std::time::Instant::now();
+    for at in 0..original.len() {
+        for value in [0x00u8, 0xFF, 0x7F, original[at] ^ 0x10] {
+            if value == original[at] {
+                continue;
+            }
+            let mut b = original.clone();
+            b[at] = value;
+            let mut fresh: fmi2FMUstate = ptr::null_mut();
+            match f.deserialize(&wrap(&b), &mut fresh) {
+                fmi2Status::fmi2OK => {
+                    accepted += 1;
+                    step_accepted(&f, fresh);
+                    f.free_state(&mut fresh);
+                }
+                fmi2Status::fmi2Error => {
+                    refused += 1;
+                    assert!(fresh.is_null());
+                }
+                other => panic!("{other:?}"),
+            }
+        }
+    }
+    eprintln!(
+        "{} body bytes: {accepted} mutations accepted and stepped, {refused} refused, in {:?}",
+        original.len(),
+        started.elapsed()
+    );
+    assert!(refused > 0 && accepted > 0);
+    f.free_state(&mut state);
+}
