@@ -141,7 +141,9 @@ impl BearingModel {
         .validate(&self.params)?;
         self.defect = DefectGeometry::new(&self.params, width);
         // One more than fit in φ_f, for the ball whose Δ rounds across a lattice point.
-        self.defect_candidates = ((self.defect.angle * self.balls_per_radian) as usize + 2)
+        // Saturating: the paper's angle 2W/d_b is unbounded for a tiny bore (`as` saturates).
+        self.defect_candidates = ((self.defect.angle * self.balls_per_radian) as usize)
+            .saturating_add(2)
             .min(self.params.ball_count as usize);
         Ok(())
     }
@@ -628,6 +630,31 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn a_defect_wider_than_the_circle_makes_every_ball_a_candidate() {
+        // Found by tests/robust_fuzz_calls.rs: paper_defect_angle with a bore of 1e-300 m gives
+        // φ_f = 2W/d_b ~ 1e296 rad, and the candidate count overflowed (a panic in debug builds,
+        // one candidate instead of Z in release).
+        let p = BearingParams {
+            bore_diameter: 1e-300,
+            paper_defect_angle: true,
+            ..Default::default()
+        };
+        let m = BearingModel::new(p, 1e-4).unwrap();
+        assert_eq!(m.defect_candidates, p.ball_count as usize);
+        let o = m.orientation(0.3, 0.12);
+        let fast = m.contact_force(&o, 30e-6, -3e-6);
+        let slow = m.contact_state(&o, 30e-6, -3e-6).force;
+        assert!(
+            (fast[0] - slow[0]).abs() <= 1e-12 * (1.0 + slow[0].abs()),
+            "{fast:?} {slow:?}"
+        );
+        assert!(
+            (fast[1] - slow[1]).abs() <= 1e-12 * (1.0 + slow[1].abs()),
+            "{fast:?} {slow:?}"
+        );
     }
 
     #[test]
