@@ -467,3 +467,41 @@ impl Drop for Watchdog {
         }
     }
 }
+
+/// The FMI 2.0 Co-Simulation table of allowed calls (standard section 4.2.4) for the states
+/// this FMU's instances can be in, written from the standard (not from the glue's masks), with
+/// the one deliberate restriction: no fmi2GetFMUstate in the error state.
+pub fn allowed(function: &str, state: MachineState) -> bool {
+    use MachineState::*;
+    let all = true;
+    let getters = !matches!(state, Instantiated);
+    let setters = matches!(state, Instantiated | InitializationMode | StepComplete);
+    let status = matches!(state, StepComplete | StepFailed | Terminated);
+    match function {
+        "fmi2SetDebugLogging" | "fmi2FreeInstance" | "fmi2Reset" => all,
+        "fmi2SetupExperiment" | "fmi2EnterInitializationMode" => state == Instantiated,
+        "fmi2ExitInitializationMode" => state == InitializationMode,
+        "fmi2Terminate" => matches!(state, StepComplete | StepFailed),
+        "fmi2GetReal" | "fmi2GetInteger" | "fmi2GetBoolean" | "fmi2GetString" => getters,
+        "fmi2SetReal" | "fmi2SetInteger" | "fmi2SetBoolean" | "fmi2SetString" => setters,
+        "fmi2GetFMUstate" => state != Error,
+        "fmi2SetFMUstate"
+        | "fmi2FreeFMUstate"
+        | "fmi2SerializedFMUstateSize"
+        | "fmi2SerializeFMUstate"
+        | "fmi2DeSerializeFMUstate" => all,
+        "fmi2GetDirectionalDerivative" => getters,
+        "fmi2SetRealInputDerivatives" => setters,
+        "fmi2GetRealOutputDerivatives" => {
+            matches!(state, StepComplete | StepFailed | Terminated | Error)
+        }
+        "fmi2DoStep" => state == StepComplete,
+        "fmi2CancelStep" => false,
+        "fmi2GetStatus"
+        | "fmi2GetRealStatus"
+        | "fmi2GetIntegerStatus"
+        | "fmi2GetBooleanStatus"
+        | "fmi2GetStringStatus" => status,
+        other => panic!("not an instance function: {other}"),
+    }
+}
