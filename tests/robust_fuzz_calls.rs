@@ -770,7 +770,10 @@ fn run_sequence(seed: u64, trace: bool, tally: &mut Tally) -> usize {
         {
             seq.fail(seed, format!("bad log entry {e:?}"));
         }
-        if let Some(e) = new_log.iter().find(|e| e.message.contains("internal error (panic)")) {
+        if let Some(e) = new_log
+            .iter()
+            .find(|e| e.message.contains("internal error (panic)"))
+        {
             // The guard caught it, but a panic is a bug all the same.
             seq.fail(seed, format!("a panic inside the FMU: {}", e.message));
         }

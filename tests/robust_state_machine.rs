@@ -311,6 +311,14 @@ fn every_function_in_every_state_follows_the_standard() {
         for state in STATES {
             let (f, mut saved) = instance_in(state);
             let stricter = STRICTER_THAN_THE_STANDARD.contains(&(function.name, state));
+            // The fuzzer's oracle (robust_support::allowed) is the same table.
+            assert_eq!(
+                robust_support::allowed(function.name, state),
+                function.standard.contains(&state) && !stricter,
+                "{} in {}",
+                function.name,
+                state.name()
+            );
             let before = f.fingerprint();
             let status = (function.call)(&f, &mut saved);
             let what = format!("{} in {}", function.name, state.name());
