@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# The tests: every cargo test of the workspace, the panic-guard tests with the test-only
-# `panic-test` feature, then the fmpy tests of target/fmu/bearing.fmu (tests/python) in the
+# The tests: every cargo test of the workspace, the C-boundary tests again under valgrind
+# (scripts/memcheck.sh), the panic-guard tests with the test-only `panic-test` feature, then the fmpy tests of target/fmu/bearing.fmu (tests/python) in the
 # project-local .venv. Needs only the Rust toolchain and python3.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -9,6 +9,9 @@ scripts/venv.sh
 
 echo "== cargo test --workspace" >&2
 cargo test --workspace
+
+echo "== valgrind memcheck over the C-boundary tests" >&2
+scripts/memcheck.sh
 
 echo "== cargo test --features panic-test --test fmi_panic (the panic guard on the real FMU)" >&2
 cargo test --features panic-test --test fmi_panic
