@@ -7,4 +7,6 @@
 
 pub mod fmi2;
 pub mod model;
+#[cfg(feature = "signal")]
+pub mod signal;
 pub mod solver;

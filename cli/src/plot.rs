@@ -1,0 +1,326 @@
+//! PNG figures: a grid of line-chart panels with optional vertical frequency markers.
+//!
+//! Text is drawn with DejaVu Sans embedded in the binary (crate `dejavu`), registered once for
+//! plotters' `ab_glyph` backend, so figures render on machines without system fonts.
+
+use std::path::Path;
+use std::sync::Once;
+
+use plotters::prelude::*;
+use plotters::style::FontStyle;
+
+use crate::error::CliError;
+
+/// One curve.
+#[derive(Clone, Debug)]
+pub struct Series {
+    /// Legend text (empty: no legend entry).
+    pub label: String,
+    /// (x, y) points in drawing order.
+    pub points: Vec<(f64, f64)>,
+    /// Index into the palette.
+    pub color: usize,
+}
+
+/// A vertical line at a frequency (or time) of interest, with a short tag drawn at its top.
+#[derive(Clone, Debug)]
+pub struct Marker {
+    /// Position on the x axis.
+    pub x: f64,
+    /// Tag, e.g. "BPFI" or "2×BPFI".
+    pub label: String,
+    /// Index into the palette.
+    pub color: usize,
+}
+
+/// One chart of a figure.
+#[derive(Clone, Debug, Default)]
+pub struct Panel {
+    /// Caption above the chart, e.g. "(a) peak".
+    pub title: String,
+    /// x axis description with unit.
+    pub x_label: String,
+    /// y axis description with unit.
+    pub y_label: String,
+    /// The curves.
+    pub series: Vec<Series>,
+    /// Vertical markers.
+    pub markers: Vec<Marker>,
+    /// x range; None: the data's.
+    pub x_range: Option<(f64, f64)>,
+}
+
+static FONTS: Once = Once::new();
+
+fn register_fonts() {
+    FONTS.call_once(|| {
+        for (style, bytes) in [
+            (FontStyle::Normal, dejavu::sans::regular()),
+            (FontStyle::Bold, dejavu::sans::bold()),
+            (FontStyle::Oblique, dejavu::sans::oblique()),
+            (FontStyle::Italic, dejavu::sans::oblique()),
+        ] {
+            // the bundled TTF is valid; a failure here would be a broken build of the crate
+            plotters::style::register_font("sans-serif", style, bytes)
+                .unwrap_or_else(|_| panic!("embedded DejaVu Sans font is unreadable"));
+        }
+    });
+}
+
+/// A colour of a palette that stays distinguishable for up to ~20 curves.
+pub fn palette(index: usize) -> RGBColor {
+    const COLORS: [RGBColor; 10] = [
+        RGBColor(31, 119, 180),
+        RGBColor(255, 127, 14),
+        RGBColor(44, 160, 44),
+        RGBColor(214, 39, 40),
+        RGBColor(148, 103, 189),
+        RGBColor(140, 86, 75),
+        RGBColor(227, 119, 194),
+        RGBColor(127, 127, 127),
+        RGBColor(188, 189, 34),
+        RGBColor(23, 190, 207),
+    ];
+    let base = COLORS[index % COLORS.len()];
+    if (index / COLORS.len()) % 2 == 1 {
+        // second round: darker shades of the same hues
+        RGBColor(base.0 / 2, base.1 / 2, base.2 / 2)
+    } else {
+        base
+    }
+}
+
+fn data_range(values: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
+    let (lo, hi) = values
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    (lo <= hi).then_some((lo, hi))
+}
+
+/// Widens a degenerate range and adds a margin of 5 % of the span on both sides.
+fn padded(range: (f64, f64)) -> (f64, f64) {
+    let (lo, hi) = range;
+    let span = hi - lo;
+    if span <= f64::EPSILON * hi.abs().max(lo.abs()).max(1e-300) {
+        let half = if hi.abs() > 0.0 { hi.abs() * 0.05 } else { 1.0 };
+        (lo - half, hi + half)
+    } else {
+        (lo - 0.05 * span, hi + 0.05 * span)
+    }
+}
+
+type DrawResult<T> = Result<T, Box<dyn std::error::Error>>;
+
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    panel: &Panel,
+) -> DrawResult<()>
+where
+    DB::ErrorType: 'static,
+{
+    let x_range = panel
+        .x_range
+        .or_else(|| data_range(panel.series.iter().flat_map(|s| s.points.iter().map(|p| p.0))))
+        .unwrap_or((0.0, 1.0));
+    let visible_y = panel.series.iter().flat_map(|s| {
+        s.points
+            .iter()
+            .filter(|p| p.0 >= x_range.0 && p.0 <= x_range.1)
+            .map(|p| p.1)
+    });
+    let (y_lo, y_hi) = padded(data_range(visible_y).unwrap_or((0.0, 1.0)));
+    let (x_lo, x_hi) = if panel.x_range.is_some() {
+        x_range
+    } else {
+        padded(x_range)
+    };
+    let mut chart = ChartBuilder::on(area)
+        .caption(&panel.title, ("sans-serif", 20))
+        .margin(8)
+        .x_label_area_size(42)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x_lo..x_hi, y_lo..y_hi)?;
+    chart
+        .configure_mesh()
+        .x_desc(panel.x_label.as_str())
+        .y_desc(panel.y_label.as_str())
+        .label_style(("sans-serif", 13))
+        .axis_desc_style(("sans-serif", 14))
+        .light_line_style(WHITE)
+        .y_label_formatter(&|v| format_tick(*v))
+        .x_label_formatter(&|v| format_tick(*v))
+        .draw()?;
+    for marker in &panel.markers {
+        if marker.x < x_lo || marker.x > x_hi {
+            continue;
+        }
+        let color = palette(marker.color).mix(0.55);
+        chart.draw_series(LineSeries::new(
+            vec![(marker.x, y_lo), (marker.x, y_hi)],
+            color.stroke_width(1),
+        ))?;
+        chart.draw_series(std::iter::once(Text::new(
+            marker.label.clone(),
+            (marker.x, y_hi),
+            ("sans-serif", 12).into_font().color(&palette(marker.color)),
+        )))?;
+    }
+    let mut has_legend = false;
+    for series in &panel.series {
+        let color = palette(series.color);
+        let drawn = chart.draw_series(LineSeries::new(
+            series.points.iter().copied(),
+            color.stroke_width(if panel.series.len() > 1 { 2 } else { 1 }),
+        ))?;
+        if !series.label.is_empty() {
+            has_legend = true;
+            drawn.label(series.label.clone()).legend(move |(x, y)| {
+                PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(2))
+            });
+        }
+    }
+    if has_legend {
+        chart
+            .configure_series_labels()
+            .label_font(("sans-serif", 11))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK.mix(0.4))
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()?;
+    }
+    Ok(())
+}
+
+/// Tick text: plain decimals for ordinary magnitudes, scientific notation for tiny or huge ones.
+pub fn format_tick(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 {
+        "0".into()
+    } else if !(1e-3..1e5).contains(&a) {
+        format!("{v:.1e}")
+    } else if a >= 100.0 {
+        format!("{v:.0}")
+    } else if a >= 1.0 {
+        format!("{v:.2}")
+            .trim_end_matches('0')
+            .trim_end_matches('.')
+            .into()
+    } else {
+        format!("{v:.4}")
+            .trim_end_matches('0')
+            .trim_end_matches('.')
+            .into()
+    }
+}
+
+/// Draws `panels` row by row into a `rows` × `cols` grid, with a figure title, as a PNG.
+pub fn draw_figure(
+    path: &Path,
+    size: (u32, u32),
+    title: &str,
+    rows: usize,
+    cols: usize,
+    panels: &[Panel],
+) -> Result<(), CliError> {
+    register_fonts();
+    let result: DrawResult<()> = (|| {
+        let root = BitMapBackend::new(path, size).into_drawing_area();
+        root.fill(&WHITE)?;
+        let root = if title.is_empty() {
+            root
+        } else {
+            root.titled(title, ("sans-serif", 24))?
+        };
+        for (area, panel) in root.split_evenly((rows, cols)).iter().zip(panels) {
+            draw_panel(area, panel)?;
+        }
+        root.present()?;
+        Ok(())
+    })();
+    result.map_err(|e| CliError::Plot {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })
+}
+
+/// Every `step`-th point of a long record and the extremes in between, so that a PNG a few
+/// thousand pixels wide still shows every impact's peak.
+pub fn min_max_decimated(points: &[(f64, f64)], max_points: usize) -> Vec<(f64, f64)> {
+    if points.len() <= max_points || max_points < 4 {
+        return points.to_vec();
+    }
+    let chunk = points.len().div_ceil(max_points / 2);
+    let mut out = Vec::with_capacity(max_points + 2);
+    for c in points.chunks(chunk) {
+        let (min_i, max_i) = c.iter().enumerate().fold((0, 0), |(lo, hi), (i, p)| {
+            (
+                if p.1 < c[lo].1 { i } else { lo },
+                if p.1 > c[hi].1 { i } else { hi },
+            )
+        });
+        let (a, b) = if min_i <= max_i {
+            (min_i, max_i)
+        } else {
+            (max_i, min_i)
+        };
+        out.push(c[a]);
+        if b != a {
+            out.push(c[b]);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_are_short() {
+        assert_eq!(format_tick(0.0), "0");
+        assert_eq!(format_tick(162.8), "163");
+        assert_eq!(format_tick(2.50), "2.5");
+        assert_eq!(format_tick(0.0125), "0.0125");
+        assert_eq!(format_tick(2.9e-5), "2.9e-5");
+    }
+
+    #[test]
+    fn decimation_keeps_the_extremes() {
+        let points: Vec<(f64, f64)> = (0..10_000)
+            .map(|k| (k as f64, if k == 4321 { 50.0 } else { (k % 7) as f64 }))
+            .collect();
+        let reduced = min_max_decimated(&points, 500);
+        assert!(reduced.len() <= 502);
+        assert!(reduced.contains(&(4321.0, 50.0)));
+        assert!(reduced.windows(2).all(|w| w[0].0 < w[1].0));
+    }
+
+    #[test]
+    fn draws_a_png_with_text() {
+        let dir = std::env::temp_dir().join(format!("bearing-plot-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("t.png");
+        let panel = Panel {
+            title: "(a) test".into(),
+            x_label: "frequency (Hz)".into(),
+            y_label: "amplitude (g)".into(),
+            series: vec![Series {
+                label: "sine".into(),
+                points: (0..100).map(|k| (k as f64, (k as f64 / 10.0).sin())).collect(),
+                color: 0,
+            }],
+            markers: vec![Marker {
+                x: 50.0,
+                label: "BPFI".into(),
+                color: 3,
+            }],
+            x_range: None,
+        };
+        draw_figure(&path, (400, 300), "figure", 1, 1, &[panel]).unwrap();
+        let bytes = std::fs::read(&path).unwrap();
+        assert_eq!(&bytes[1..4], b"PNG");
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
