@@ -3,7 +3,7 @@
 //! Each file holds `XnnnRPM` (shaft speed, rpm) and one column per accelerometer, in g:
 //! `Xnnn_DE_time` (drive end), `Xnnn_FE_time` (fan end), `Xnnn_BA_time` (base).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use crate::error::CliError;
 
@@ -38,8 +38,6 @@ impl Channel {
 /// One channel of a CWRU record.
 #[derive(Clone, Debug)]
 pub struct CwruRecord {
-    /// The file it came from.
-    pub path: PathBuf,
     /// Name of the variable holding the samples, e.g. `X105_DE_time`.
     pub variable: String,
     /// Acceleration samples \[g\].
@@ -168,7 +166,6 @@ pub fn read_cwru(path: &Path, channel: Channel) -> Result<CwruRecord, CliError> 
         .and_then(|v| v.first().copied())
         .filter(|r| r.is_finite() && *r > 0.0);
     Ok(CwruRecord {
-        path: path.to_path_buf(),
         variable,
         samples,
         rpm,

@@ -1,0 +1,311 @@
+//! Bearing parameters and inputs as command-line options in user units, or a TOML file with the
+//! same keys. Precedence: MODEL.md defaults < `--params FILE.toml` < options on the command line.
+
+use std::path::{Path, PathBuf};
+
+use bearing::model::{rpm_to_rad_per_s, BearingParams, Inputs, SimulationSettings, SolverKind};
+use clap::Args;
+use serde::Deserialize;
+
+use crate::error::CliError;
+
+/// Integrator choice on the command line.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum SolverChoice {
+    /// Error-controlled Dormand–Prince 5(4) landing on every defect entry/exit (default).
+    Adaptive,
+    /// The paper's Newmark-β, fixed step `--newmark-step`.
+    Newmark,
+}
+
+/// Every parameter and input of MODEL.md section 1 in user units; unset = file or default.
+///
+/// A `--params` TOML file uses the same names with underscores, e.g. `speed_rpm = 1797`,
+/// `defect_width_mm = 0.1778`, `ball_count = 9`, `solver = "newmark"`.
+#[derive(Args, Clone, Debug, Default, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct BearingOptions {
+    /// TOML file of parameters (keys as these options, underscores); options override it.
+    #[arg(long, value_name = "FILE.toml")]
+    #[serde(skip)]
+    pub params: Option<PathBuf>,
+
+    /// Shaft (inner ring) speed [rpm]; negative = reverse. Default 1797.
+    #[arg(long = "speed-rpm", visible_alias = "rpm", allow_negative_numbers = true)]
+    pub speed_rpm: Option<f64>,
+    /// Circumferential defect width W [mm]; 0 = healthy. Default 0.1778.
+    #[arg(long)]
+    pub defect_width_mm: Option<f64>,
+    /// External radial load F_x [N]. Default 300.
+    #[arg(long, allow_negative_numbers = true)]
+    pub load_x: Option<f64>,
+    /// External radial load F_y [N]. Default 0.
+    #[arg(long, allow_negative_numbers = true)]
+    pub load_y: Option<f64>,
+
+    /// Number of balls Z (3..=64). Default 9.
+    #[arg(long)]
+    pub ball_count: Option<u32>,
+    /// Ball diameter d [mm]. Default 8.0.
+    #[arg(long)]
+    pub ball_diameter_mm: Option<f64>,
+    /// Pitch diameter d_m [mm]. Default 38.5.
+    #[arg(long)]
+    pub pitch_diameter_mm: Option<f64>,
+    /// Bore diameter d_b [mm] (only for --paper-defect-angle). Default 25.0.
+    #[arg(long)]
+    pub bore_diameter_mm: Option<f64>,
+    /// Contact angle α [degrees]. Default 0.
+    #[arg(long)]
+    pub contact_angle_deg: Option<f64>,
+    /// Radial clearance C_r [µm]. Default 20.
+    #[arg(long)]
+    pub radial_clearance_um: Option<f64>,
+    /// Inner groove radius / ball diameter [-]. Default 0.52.
+    #[arg(long)]
+    pub groove_conformity_inner: Option<f64>,
+    /// Outer groove radius / ball diameter [-]. Default 0.52.
+    #[arg(long)]
+    pub groove_conformity_outer: Option<f64>,
+    /// Effective ball stiffness K [N/m^1.5] instead of the Hertz value; 0 = Hertz. Default 0.
+    #[arg(long)]
+    pub contact_stiffness: Option<f64>,
+    /// Inner ring + shaft share M [kg]. Default 1.0.
+    #[arg(long)]
+    pub inner_ring_mass_kg: Option<f64>,
+    /// Equivalent damping C [N·s/m]. Default 200.
+    #[arg(long)]
+    pub damping: Option<f64>,
+    /// Inner ring mass eccentricity e [µm]. Default 5.
+    #[arg(long)]
+    pub eccentricity_um: Option<f64>,
+    /// Defect depth H_d [mm]. Default 0.2794.
+    #[arg(long)]
+    pub defect_depth_mm: Option<f64>,
+    /// Angle of the defect's leading edge at start θ_f0 [degrees]. Default 0.
+    #[arg(long, allow_negative_numbers = true)]
+    pub defect_start_angle_deg: Option<f64>,
+    /// Angle of ball 1 at start θ_b0 [degrees]. Default 0.
+    #[arg(long, allow_negative_numbers = true)]
+    pub ball_start_angle_deg: Option<f64>,
+    /// Use the paper's defect angle 2W/d_b instead of the raceway arc. Default false.
+    #[arg(long, num_args = 0..=1, default_missing_value = "true", value_name = "BOOL")]
+    pub paper_defect_angle: Option<bool>,
+    /// Start from the static equilibrium (true) or from x = y = 0 as the paper (false).
+    /// Default true.
+    #[arg(long, num_args = 0..=1, default_missing_value = "true", value_name = "BOOL")]
+    pub start_at_equilibrium: Option<bool>,
+
+    /// Integrator. Default adaptive.
+    #[arg(long, value_enum)]
+    pub solver: Option<SolverChoice>,
+    /// Relative tolerance of the adaptive solver [-]. Default 1e-6.
+    #[arg(long)]
+    pub tolerance: Option<f64>,
+    /// Fixed step of Newmark-β [s]. Default 1e-6.
+    #[arg(long)]
+    pub newmark_step: Option<f64>,
+}
+
+macro_rules! merge_fields {
+    ($cli:expr, $file:expr, $($field:ident),* $(,)?) => {
+        BearingOptions {
+            params: $cli.params.clone(),
+            $($field: $cli.$field.or($file.$field),)*
+        }
+    };
+}
+
+/// The model's inputs and settings a set of options describes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ModelSetup {
+    /// Bearing parameters (SI).
+    pub params: BearingParams,
+    /// Inputs (SI).
+    pub inputs: Inputs,
+    /// Solver settings.
+    pub settings: SimulationSettings,
+}
+
+impl BearingOptions {
+    /// Reads a `--params` file.
+    pub fn from_toml_file(path: &Path) -> Result<BearingOptions, CliError> {
+        let text = std::fs::read_to_string(path).map_err(|e| CliError::Input {
+            path: path.to_path_buf(),
+            problem: format!("cannot be read: {e}"),
+        })?;
+        toml::from_str(&text).map_err(|e| CliError::Input {
+            path: path.to_path_buf(),
+            problem: format!("is not a valid parameter file: {e}"),
+        })
+    }
+
+    /// Command-line values, then the `--params` file's, then nothing.
+    pub fn resolved(&self) -> Result<BearingOptions, CliError> {
+        let file = match &self.params {
+            Some(path) => BearingOptions::from_toml_file(path)?,
+            None => BearingOptions::default(),
+        };
+        Ok(merge_fields!(
+            self,
+            file,
+            speed_rpm,
+            defect_width_mm,
+            load_x,
+            load_y,
+            ball_count,
+            ball_diameter_mm,
+            pitch_diameter_mm,
+            bore_diameter_mm,
+            contact_angle_deg,
+            radial_clearance_um,
+            groove_conformity_inner,
+            groove_conformity_outer,
+            contact_stiffness,
+            inner_ring_mass_kg,
+            damping,
+            eccentricity_um,
+            defect_depth_mm,
+            defect_start_angle_deg,
+            ball_start_angle_deg,
+            paper_defect_angle,
+            start_at_equilibrium,
+            solver,
+            tolerance,
+            newmark_step,
+        ))
+    }
+
+    /// SI model parameters, inputs and settings (after [`BearingOptions::resolved`]), validated.
+    pub fn to_model(&self) -> Result<ModelSetup, CliError> {
+        let p0 = BearingParams::default();
+        let i0 = Inputs::default();
+        let s0 = SimulationSettings::default();
+        let mm = |v: Option<f64>, default: f64| v.map_or(default, |v| v * 1e-3);
+        let um = |v: Option<f64>, default: f64| v.map_or(default, |v| v * 1e-6);
+        let deg = |v: Option<f64>, default: f64| v.map_or(default, f64::to_radians);
+        let params = BearingParams {
+            ball_count: self.ball_count.unwrap_or(p0.ball_count),
+            ball_diameter: mm(self.ball_diameter_mm, p0.ball_diameter),
+            pitch_diameter: mm(self.pitch_diameter_mm, p0.pitch_diameter),
+            bore_diameter: mm(self.bore_diameter_mm, p0.bore_diameter),
+            contact_angle: deg(self.contact_angle_deg, p0.contact_angle),
+            radial_clearance: um(self.radial_clearance_um, p0.radial_clearance),
+            groove_conformity_inner: self
+                .groove_conformity_inner
+                .unwrap_or(p0.groove_conformity_inner),
+            groove_conformity_outer: self
+                .groove_conformity_outer
+                .unwrap_or(p0.groove_conformity_outer),
+            contact_stiffness_override: self
+                .contact_stiffness
+                .unwrap_or(p0.contact_stiffness_override),
+            inner_ring_mass: self.inner_ring_mass_kg.unwrap_or(p0.inner_ring_mass),
+            damping: self.damping.unwrap_or(p0.damping),
+            eccentricity: um(self.eccentricity_um, p0.eccentricity),
+            defect_depth: mm(self.defect_depth_mm, p0.defect_depth),
+            defect_start_angle: deg(self.defect_start_angle_deg, p0.defect_start_angle),
+            ball_start_angle: deg(self.ball_start_angle_deg, p0.ball_start_angle),
+            paper_defect_angle: self.paper_defect_angle.unwrap_or(p0.paper_defect_angle),
+        };
+        let inputs = Inputs {
+            load_x: self.load_x.unwrap_or(i0.load_x),
+            load_y: self.load_y.unwrap_or(i0.load_y),
+            shaft_speed: self.speed_rpm.map_or(i0.shaft_speed, rpm_to_rad_per_s),
+            defect_width: mm(self.defect_width_mm, i0.defect_width),
+        };
+        let settings = SimulationSettings {
+            solver: match self.solver {
+                Some(SolverChoice::Newmark) => SolverKind::Newmark,
+                Some(SolverChoice::Adaptive) => SolverKind::Adaptive,
+                None => s0.solver,
+            },
+            tolerance: self.tolerance.unwrap_or(s0.tolerance),
+            newmark_step: self.newmark_step.unwrap_or(s0.newmark_step),
+            start_at_equilibrium: self.start_at_equilibrium.unwrap_or(s0.start_at_equilibrium),
+            ..s0
+        };
+        params.validate()?;
+        inputs.validate(&params)?;
+        settings.validate()?;
+        Ok(ModelSetup {
+            params,
+            inputs,
+            settings,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn no_options_give_the_model_md_defaults() {
+        let setup = BearingOptions::default().to_model().unwrap();
+        assert_eq!(setup.params, BearingParams::default());
+        assert!((setup.inputs.shaft_speed - Inputs::default().shaft_speed).abs() < 1e-12);
+        assert!((setup.inputs.defect_width - 0.1778e-3).abs() < 1e-15);
+        assert_eq!(setup.settings, SimulationSettings::default());
+    }
+
+    #[test]
+    fn user_units_are_converted_to_si() {
+        let options = BearingOptions {
+            speed_rpm: Some(8000.0),
+            defect_width_mm: Some(1.0),
+            radial_clearance_um: Some(10.0),
+            contact_angle_deg: Some(15.0),
+            eccentricity_um: Some(2.0),
+            solver: Some(SolverChoice::Newmark),
+            ..Default::default()
+        };
+        let setup = options.to_model().unwrap();
+        assert!((setup.inputs.shaft_speed - 8000.0 * std::f64::consts::PI / 30.0).abs() < 1e-9);
+        assert!((setup.inputs.defect_width - 1e-3).abs() < 1e-15);
+        assert!((setup.params.radial_clearance - 10e-6).abs() < 1e-15);
+        assert!((setup.params.contact_angle - 15f64.to_radians()).abs() < 1e-15);
+        assert!((setup.params.eccentricity - 2e-6).abs() < 1e-15);
+        assert_eq!(setup.settings.solver, SolverKind::Newmark);
+    }
+
+    #[test]
+    fn a_toml_file_is_read_and_the_command_line_wins() {
+        let dir = std::env::temp_dir().join(format!("bearing-opt-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("p.toml");
+        std::fs::write(
+            &path,
+            "speed_rpm = 3000\nball_count = 12\nsolver = \"newmark\"\n",
+        )
+        .unwrap();
+        let options = BearingOptions {
+            params: Some(path.clone()),
+            speed_rpm: Some(1200.0),
+            ..Default::default()
+        };
+        let resolved = options.resolved().unwrap();
+        assert_eq!(resolved.speed_rpm, Some(1200.0));
+        assert_eq!(resolved.ball_count, Some(12));
+        assert_eq!(resolved.solver, Some(SolverChoice::Newmark));
+        std::fs::write(&path, "ball_cont = 12\n").unwrap();
+        let err = options.resolved().unwrap_err();
+        assert!(err.to_string().contains("ball_cont"), "{err}");
+        assert!(err.to_string().contains("p.toml"), "{err}");
+        assert_eq!(err.exit_code(), 2);
+        std::fs::remove_dir_all(&dir).ok();
+    }
+
+    #[test]
+    fn unphysical_values_are_rejected_naming_the_field() {
+        let err = BearingOptions {
+            defect_width_mm: Some(9.0),
+            ..Default::default()
+        }
+        .to_model()
+        .unwrap_err();
+        assert!(err.to_string().contains("defect_width"), "{err}");
+        assert_eq!(err.exit_code(), 2);
+    }
+}

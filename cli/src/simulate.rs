@@ -1,0 +1,259 @@
+//! `bearing simulate`: one run, written as signal.csv, statistics.json and signal.png.
+
+use std::io::Write;
+use std::path::Path;
+
+use bearing::model::{characteristic_frequencies, rad_per_s_to_rpm, CharacteristicFrequencies};
+use bearing::signal::{amplitude_spectrum, envelope_spectrum, Spectrum, Statistics};
+use serde_json::json;
+
+use crate::error::CliError;
+use crate::plot::{draw_figure, min_max_decimated, Marker, Panel, Series};
+use crate::run::{Recording, RunSpec};
+
+/// Column names of signal.csv: time, then every output of MODEL.md section 12, in SI units.
+pub const SIGNAL_COLUMNS: [&str; 19] = [
+    "time",
+    "x",
+    "y",
+    "vx",
+    "vy",
+    "ax",
+    "ay",
+    "contact_force_x",
+    "contact_force_y",
+    "contact_force",
+    "max_ball_load",
+    "loaded_balls",
+    "defect_excitation",
+    "shaft_angle",
+    "cage_angle",
+    "bpfi",
+    "bpfo",
+    "ftf",
+    "bsf",
+];
+
+/// Writes the recording as CSV (floats in shortest round-trip exponent notation).
+pub fn write_signal_csv(path: &Path, recording: &Recording) -> Result<(), CliError> {
+    let io = |e| CliError::io(path, e);
+    let mut out = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
+    writeln!(out, "{}", SIGNAL_COLUMNS.join(",")).map_err(io)?;
+    for (t, o) in recording.time.iter().zip(&recording.outputs) {
+        writeln!(
+            out,
+            "{t:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{},{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
+            o.x,
+            o.y,
+            o.vx,
+            o.vy,
+            o.ax,
+            o.ay,
+            o.contact_force_x,
+            o.contact_force_y,
+            o.contact_force,
+            o.max_ball_load,
+            o.loaded_balls,
+            o.defect_excitation,
+            o.shaft_angle,
+            o.cage_angle,
+            o.bpfi,
+            o.bpfo,
+            o.ftf,
+            o.bsf
+        )
+        .map_err(io)?;
+    }
+    out.flush().map_err(io)
+}
+
+/// Markers of the paper's Fig. 8: f_r, BPFI and its harmonics, and ±f_r sidebands around each.
+pub fn inner_race_markers(f: &CharacteristicFrequencies, harmonics: usize) -> Vec<Marker> {
+    let (bpfi, fr) = (f.bpfi.abs(), f.shaft.abs());
+    let mut markers = vec![Marker {
+        x: fr,
+        label: "fr".into(),
+        color: 2,
+    }];
+    for h in 1..=harmonics {
+        let centre = h as f64 * bpfi;
+        let name = if h == 1 {
+            "BPFI".to_string()
+        } else {
+            format!("{h}BPFI")
+        };
+        markers.push(Marker {
+            x: centre,
+            label: name,
+            color: 3,
+        });
+        for (sign, tag) in [(-1.0, "−fr"), (1.0, "+fr")] {
+            markers.push(Marker {
+                x: centre + sign * fr,
+                label: if h == 1 { tag.into() } else { String::new() },
+                color: 7,
+            });
+        }
+    }
+    markers
+}
+
+fn spectrum_series(spectrum: &Spectrum, max_frequency: f64, color: usize) -> Series {
+    let points: Vec<(f64, f64)> = spectrum
+        .frequencies()
+        .zip(&spectrum.amplitudes)
+        .take_while(|(f, _)| *f <= max_frequency)
+        .map(|(f, &a)| (f, a))
+        .collect();
+    Series {
+        label: String::new(),
+        points: min_max_decimated(&points, 4000),
+        color,
+    }
+}
+
+/// The four panels of a record: whole record, a 0.1 s detail, spectrum, envelope spectrum.
+#[allow(clippy::too_many_arguments)]
+pub fn record_panels(
+    what: &str,
+    time: &[f64],
+    signal: &[f64],
+    unit: &str,
+    spectrum: &Spectrum,
+    envelope: &Spectrum,
+    markers: Vec<Marker>,
+    envelope_max_frequency: f64,
+) -> Vec<Panel> {
+    let points: Vec<(f64, f64)> = time.iter().copied().zip(signal.iter().copied()).collect();
+    let t0 = time.first().copied().unwrap_or(0.0);
+    let detail: Vec<(f64, f64)> = points
+        .iter()
+        .copied()
+        .take_while(|p| p.0 <= t0 + 0.1)
+        .collect();
+    let nyquist = spectrum.frequency(spectrum.amplitudes.len().saturating_sub(1));
+    vec![
+        Panel {
+            title: format!("(a) {what}: time signal"),
+            x_label: "time (s)".into(),
+            y_label: format!("acceleration ({unit})"),
+            series: vec![Series {
+                label: String::new(),
+                points: min_max_decimated(&points, 4000),
+                color: 0,
+            }],
+            ..Default::default()
+        },
+        Panel {
+            title: format!("(b) {what}: first 0.1 s"),
+            x_label: "time (s)".into(),
+            y_label: format!("acceleration ({unit})"),
+            series: vec![Series {
+                label: String::new(),
+                points: detail,
+                color: 0,
+            }],
+            ..Default::default()
+        },
+        Panel {
+            title: format!("(c) {what}: amplitude spectrum (Hann)"),
+            x_label: "frequency (Hz)".into(),
+            y_label: format!("amplitude ({unit})"),
+            series: vec![spectrum_series(spectrum, nyquist, 0)],
+            x_range: Some((0.0, nyquist)),
+            ..Default::default()
+        },
+        Panel {
+            title: format!("(d) {what}: envelope spectrum"),
+            x_label: "frequency (Hz)".into(),
+            y_label: format!("envelope amplitude ({unit})"),
+            series: vec![spectrum_series(envelope, envelope_max_frequency, 0)],
+            markers,
+            x_range: Some((0.0, envelope_max_frequency)),
+        },
+    ]
+}
+
+/// Runs `spec` and writes DIR/signal.csv, DIR/statistics.json and DIR/signal.png.
+pub fn simulate(spec: &RunSpec, out: &Path) -> Result<serde_json::Value, CliError> {
+    std::fs::create_dir_all(out).map_err(|e| CliError::io(out, e))?;
+    let recording = spec.record()?;
+    let ax = recording.x_acceleration();
+    let statistics = Statistics::of(&ax)?;
+    let frequencies = characteristic_frequencies(&spec.params, spec.inputs.shaft_speed);
+    let spectrum = amplitude_spectrum(&ax, spec.sample_rate)?;
+    let envelope = envelope_spectrum(&ax, spec.sample_rate, None)?;
+    let bpfi = frequencies.bpfi.abs();
+    let envelope_line = envelope.line_near(bpfi, 0.03 * bpfi + 2.0 * envelope.frequency_step);
+
+    write_signal_csv(&out.join("signal.csv"), &recording)?;
+    let report = statistics_json(spec, &statistics, &frequencies, envelope_line);
+    let json_path = out.join("statistics.json");
+    std::fs::write(
+        &json_path,
+        serde_json::to_string_pretty(&report).expect("JSON of plain numbers"),
+    )
+    .map_err(|e| CliError::io(&json_path, e))?;
+
+    let envelope_max = (3.5 * bpfi).min(spec.sample_rate / 2.0);
+    let panels = record_panels(
+        "x-acceleration",
+        &recording.time,
+        &ax,
+        "m/s²",
+        &spectrum,
+        &envelope,
+        inner_race_markers(&frequencies, 3),
+        envelope_max,
+    );
+    let title = format!(
+        "Simulated x-acceleration: {:.0} rpm, W = {} mm, load ({}, {}) N — BPFI {:.2} Hz",
+        rad_per_s_to_rpm(spec.inputs.shaft_speed),
+        spec.inputs.defect_width * 1e3,
+        spec.inputs.load_x,
+        spec.inputs.load_y,
+        bpfi
+    );
+    draw_figure(&out.join("signal.png"), (1600, 1000), &title, 2, 2, &panels)?;
+    Ok(report)
+}
+
+fn statistics_json(
+    spec: &RunSpec,
+    statistics: &Statistics,
+    f: &CharacteristicFrequencies,
+    envelope_line: Option<bearing::signal::SpectralLine>,
+) -> serde_json::Value {
+    json!({
+        "signal": "ax",
+        "unit": "m/s^2",
+        "rms": statistics.rms,
+        "abs_mean": statistics.abs_mean,
+        "sqrt_amplitude": statistics.sqrt_amplitude,
+        "peak": statistics.peak,
+        "kurtosis_factor": statistics.kurtosis_factor,
+        "impulse_factor": statistics.impulse_factor,
+        "crest_factor": statistics.crest_factor,
+        "shape_factor": statistics.shape_factor,
+        "shaft_frequency_hz": f.shaft,
+        "bpfi_hz": f.bpfi,
+        "bpfo_hz": f.bpfo,
+        "ftf_hz": f.ftf,
+        "bsf_hz": f.bsf,
+        "envelope_line_near_bpfi_hz": envelope_line.map(|l| l.frequency),
+        "envelope_line_near_bpfi_amplitude": envelope_line.map(|l| l.amplitude),
+        "run": {
+            "speed_rpm": rad_per_s_to_rpm(spec.inputs.shaft_speed),
+            "defect_width_mm": spec.inputs.defect_width * 1e3,
+            "load_x_n": spec.inputs.load_x,
+            "load_y_n": spec.inputs.load_y,
+            "settle_s": spec.settle,
+            "duration_s": spec.duration,
+            "sample_rate_hz": spec.sample_rate,
+            "samples": spec.sample_count(),
+            "solver": format!("{:?}", spec.settings.solver).to_lowercase(),
+            "tolerance": spec.settings.tolerance,
+            "params": spec.params,
+        },
+    })
+}
