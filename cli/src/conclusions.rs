@@ -332,11 +332,14 @@ fn conclusion_2(fig9: &[SweepRow]) -> Conclusion {
             if y.len() < 3 {
                 return None;
             }
-            let (i_max, max) = y
-                .iter()
-                .copied()
-                .enumerate()
-                .fold((0, f64::NEG_INFINITY), |b, (i, v)| if v > b.1 { (i, v) } else { b });
+            let (i_max, max) =
+                y.iter()
+                    .copied()
+                    .enumerate()
+                    .fold(
+                        (0, f64::NEG_INFINITY),
+                        |b, (i, v)| if v > b.1 { (i, v) } else { b },
+                    );
             let last = y[y.len() - 1];
             let ok = i_max > 0 && i_max + 1 < y.len() && max > y[0] && max >= 1.1 * last;
             Some((
@@ -467,11 +470,14 @@ fn conclusion_4(fig10: &[SweepRow]) -> Conclusion {
             let y = ys(curve, s);
             let (lo_x, hi_x) = (x[0], x[x.len() - 1]);
             let fifth = (hi_x - lo_x) / 5.0;
-            let (i_max, max) = y
-                .iter()
-                .copied()
-                .enumerate()
-                .fold((0, f64::NEG_INFINITY), |b, (i, v)| if v > b.1 { (i, v) } else { b });
+            let (i_max, max) =
+                y.iter()
+                    .copied()
+                    .enumerate()
+                    .fold(
+                        (0, f64::NEG_INFINITY),
+                        |b, (i, v)| if v > b.1 { (i, v) } else { b },
+                    );
             let min = y.iter().copied().fold(f64::INFINITY, f64::min);
             let half = 0.5 * (max + min);
             let half_at = (i_max..y.len()).find(|&i| y[i] <= half).map(|i| x[i]);
@@ -570,7 +576,10 @@ pub fn render_markdown(conclusions: &[Conclusion], provenance: &str) -> String {
         HOLDS_FRACTION * 100.0,
         FAILS_FRACTION * 100.0
     );
-    let _ = writeln!(md, "| # | conclusion | figure | verdict |\n|---|---|---|---|");
+    let _ = writeln!(
+        md,
+        "| # | conclusion | figure | verdict |\n|---|---|---|---|"
+    );
     for c in conclusions {
         let _ = writeln!(
             md,

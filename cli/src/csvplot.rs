@@ -29,7 +29,11 @@ impl Table {
 }
 
 fn unquote(s: &str) -> String {
-    s.trim().trim_matches('"').trim_matches('\'').trim().to_string()
+    s.trim()
+        .trim_matches('"')
+        .trim_matches('\'')
+        .trim()
+        .to_string()
 }
 
 /// Parses a CSV of numbers with one header line (`true`/`false` read as 1/0).
@@ -129,10 +133,7 @@ pub fn plot_csv(csv: &Path, png: &Path) -> Result<(), CliError> {
             ..Default::default()
         },
     ];
-    let title = format!(
-        "{}",
-        csv.file_name().unwrap_or_default().to_string_lossy()
-    );
+    let title = format!("{}", csv.file_name().unwrap_or_default().to_string_lossy());
     draw_figure(png, (1400, 900), &title, 2, 1, &panels)
 }
 

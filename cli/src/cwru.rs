@@ -18,8 +18,8 @@
 use std::path::{Path, PathBuf};
 
 use bearing::model::{
-    characteristic_frequencies, rpm_to_rad_per_s, BearingParams, CharacteristicFrequencies,
-    Inputs, SimulationSettings,
+    characteristic_frequencies, rpm_to_rad_per_s, BearingParams, CharacteristicFrequencies, Inputs,
+    SimulationSettings,
 };
 use bearing::signal::{decimate, envelope_spectrum, Band, Spectrum, Statistics};
 use serde::Serialize;
@@ -95,10 +95,7 @@ fn prominence_db(spectrum: &Spectrum, frequency: f64, amplitude: f64) -> f64 {
 }
 
 /// Finds the lines at FTF, BPFO, BPFI and 2×BSF and applies the rule in the module docs.
-pub fn diagnose(
-    envelope: &Spectrum,
-    f: &CharacteristicFrequencies,
-) -> (Diagnosis, Vec<FaultLine>) {
+pub fn diagnose(envelope: &Spectrum, f: &CharacteristicFrequencies) -> (Diagnosis, Vec<FaultLine>) {
     let shaft = f.shaft.abs();
     let candidates = [
         ("BPFI", Diagnosis::InnerRace, f.bpfi.abs()),
@@ -118,7 +115,10 @@ pub fn diagnose(
         let (harmonic_hz, harmonic_prominence_db) = envelope
             .line_near(second, (0.005 * second).max(3.0 * df))
             .map_or((second, 0.0), |h| {
-                (h.frequency, prominence_db(envelope, h.frequency, h.amplitude))
+                (
+                    h.frequency,
+                    prominence_db(envelope, h.frequency, h.amplitude),
+                )
             });
         let nearest_shaft_harmonic = (line.frequency / shaft).round() * shaft;
         let shaft_harmonic = shaft > 0.0
@@ -216,10 +216,7 @@ pub fn cwru(job: &CwruJob) -> Result<serde_json::Value, CliError> {
         problem: "has no `X…RPM` speed variable; give the speed with --rpm".into(),
     })?;
     let ratio = job.sample_rate / job.analysis_rate;
-    let factor = if job.analysis_rate > 0.0
-        && ratio > 1.0
-        && (ratio - ratio.round()).abs() < 1e-9
-    {
+    let factor = if job.analysis_rate > 0.0 && ratio > 1.0 && (ratio - ratio.round()).abs() < 1e-9 {
         ratio.round() as usize
     } else {
         1
@@ -387,26 +384,33 @@ pub fn cwru(job: &CwruJob) -> Result<serde_json::Value, CliError> {
     ];
     let title = format!(
         "CWRU {} ({rpm} rpm, {rate} Hz): measured (left) and simulated (right)",
-        job.file
-            .file_name()
-            .unwrap_or_default()
-            .to_string_lossy()
+        job.file.file_name().unwrap_or_default().to_string_lossy()
     );
-    draw_figure(&job.out.join("cwru.png"), (1600, 1000), &title, 2, 2, &panels)?;
+    draw_figure(
+        &job.out.join("cwru.png"),
+        (1600, 1000),
+        &title,
+        2,
+        2,
+        &panels,
+    )?;
     Ok(report)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use bearing::model::CWRU_SHAFT_SPEED;
+    use bearing::model::params::CWRU_SHAFT_SPEED;
 
     #[test]
     fn width_is_read_from_cwru_names() {
         let w = width_from_file_name(Path::new("105_IR007_0hp_DE12k.mat")).unwrap();
         assert!((w - 0.1778).abs() < 1e-12);
         assert!((width_from_file_name(Path::new("x/IR021.mat")).unwrap() - 0.5334).abs() < 1e-12);
-        assert_eq!(width_from_file_name(Path::new("097_normal_0hp_48k.mat")), None);
+        assert_eq!(
+            width_from_file_name(Path::new("097_normal_0hp_48k.mat")),
+            None
+        );
     }
 
     /// Synthetic envelope spectrum: a floor of 1 with lines of the given heights.

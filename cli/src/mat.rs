@@ -69,7 +69,9 @@ fn as_f64(array: &matfile::Array) -> Option<Vec<f64>> {
 /// The record number nnn of a variable named `Xnnn…`, if it has that form.
 fn record_number(name: &str) -> Option<&str> {
     let rest = name.strip_prefix('X')?;
-    let digits = rest.find(|c: char| !c.is_ascii_digit()).unwrap_or(rest.len());
+    let digits = rest
+        .find(|c: char| !c.is_ascii_digit())
+        .unwrap_or(rest.len());
     (digits > 0).then(|| &rest[..digits])
 }
 

@@ -32,7 +32,11 @@ pub struct BearingOptions {
     pub params: Option<PathBuf>,
 
     /// Shaft (inner ring) speed [rpm]; negative = reverse. Default 1797.
-    #[arg(long = "speed-rpm", visible_alias = "rpm", allow_negative_numbers = true)]
+    #[arg(
+        long = "speed-rpm",
+        visible_alias = "rpm",
+        allow_negative_numbers = true
+    )]
     pub speed_rpm: Option<f64>,
     /// Circumferential defect width W [mm]; 0 = healthy. Default 0.1778.
     #[arg(long)]

@@ -122,7 +122,14 @@ where
 {
     let x_range = panel
         .x_range
-        .or_else(|| data_range(panel.series.iter().flat_map(|s| s.points.iter().map(|p| p.0))))
+        .or_else(|| {
+            data_range(
+                panel
+                    .series
+                    .iter()
+                    .flat_map(|s| s.points.iter().map(|p| p.0)),
+            )
+        })
         .unwrap_or((0.0, 1.0));
     let visible_y = panel.series.iter().flat_map(|s| {
         s.points
@@ -308,7 +315,9 @@ mod tests {
             y_label: "amplitude (g)".into(),
             series: vec![Series {
                 label: "sine".into(),
-                points: (0..100).map(|k| (k as f64, (k as f64 / 10.0).sin())).collect(),
+                points: (0..100)
+                    .map(|k| (k as f64, (k as f64 / 10.0).sin()))
+                    .collect(),
                 color: 0,
             }],
             markers: vec![Marker {

@@ -42,7 +42,12 @@ impl RunSpec {
             }
         };
         check("settle", self.settle, self.settle >= 0.0, "must be >= 0 s")?;
-        check("duration", self.duration, self.duration > 0.0, "must be > 0 s")?;
+        check(
+            "duration",
+            self.duration,
+            self.duration > 0.0,
+            "must be > 0 s",
+        )?;
         check(
             "sample-rate",
             self.sample_rate,

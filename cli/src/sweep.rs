@@ -533,20 +533,36 @@ mod tests {
         let fig9 = Figure::Fig9.grid(1);
         assert_eq!(fig9.len(), 21 * 16);
         assert!(fig9.iter().all(|p| p.load_n == 300.0));
-        assert!(fig9.iter().any(|p| p.width_mm == 2.0 && p.speed_rpm == 15_500.0));
-        assert!(fig9.iter().any(|p| p.width_mm == 0.3 && p.speed_rpm == 1500.0));
+        assert!(fig9
+            .iter()
+            .any(|p| p.width_mm == 2.0 && p.speed_rpm == 15_500.0));
+        assert!(fig9
+            .iter()
+            .any(|p| p.width_mm == 0.3 && p.speed_rpm == 1500.0));
         let fig10 = Figure::Fig10.grid(1);
         assert_eq!(fig10.len(), 31 * 11);
-        assert!(fig10.iter().any(|p| p.width_mm == 1.4 && p.speed_rpm == 7500.0));
+        assert!(fig10
+            .iter()
+            .any(|p| p.width_mm == 1.4 && p.speed_rpm == 7500.0));
         let fig11 = Figure::Fig11.grid(1);
         assert_eq!(fig11.len(), 14 * 21);
         assert!(fig11.iter().all(|p| p.speed_rpm == 8000.0));
-        assert!(fig11.iter().any(|p| p.load_n == 1500.0 && p.width_mm == 0.7));
+        assert!(fig11
+            .iter()
+            .any(|p| p.load_n == 1500.0 && p.width_mm == 0.7));
         // thinning keeps both ends of every axis
         let thin = Figure::Fig9.grid(5);
-        assert!(thin.iter().any(|p| p.width_mm == 2.0 && p.speed_rpm == 15_500.0));
-        assert!(thin.iter().any(|p| p.width_mm == 0.0 && p.speed_rpm == 500.0));
-        assert_eq!(thin.len(), 6 * 5);
+        assert!(thin
+            .iter()
+            .any(|p| p.width_mm == 2.0 && p.speed_rpm == 15_500.0));
+        assert!(thin
+            .iter()
+            .any(|p| p.width_mm == 0.0 && p.speed_rpm == 500.0));
+        assert_eq!(
+            thin.len(),
+            4 * 5,
+            "speeds 500, 5500, 10500, 15500; widths 0, 0.5, ..., 2"
+        );
     }
 
     #[test]

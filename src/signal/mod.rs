@@ -93,7 +93,13 @@ pub(crate) mod test_signals {
     //! Deterministic test signals (no external random generator).
 
     /// `amplitude · sin(2π f t + phase)` sampled at `sample_rate` Hz, `n` samples from t = 0.
-    pub fn sine(amplitude: f64, frequency: f64, phase: f64, sample_rate: f64, n: usize) -> Vec<f64> {
+    pub fn sine(
+        amplitude: f64,
+        frequency: f64,
+        phase: f64,
+        sample_rate: f64,
+        n: usize,
+    ) -> Vec<f64> {
         (0..n)
             .map(|k| {
                 let t = k as f64 / sample_rate;

@@ -64,7 +64,11 @@ mod tests {
         assert_eq!(y.len(), 12_000);
         let s = amplitude_spectrum(&y, 12_000.0).unwrap();
         // pass-band ripple of the Hamming design is a few 0.1 %
-        assert!((s.amplitudes[500] - 1.0).abs() < 5e-3, "{}", s.amplitudes[500]);
+        assert!(
+            (s.amplitudes[500] - 1.0).abs() < 5e-3,
+            "{}",
+            s.amplitudes[500]
+        );
         // the Hamming design attenuates the stop band by about 53 dB
         assert!(s.amplitudes[3000] < 3e-3, "aliased {}", s.amplitudes[3000]);
         // zero phase: the decimated tone lines up with the tone sampled at 12 kHz

@@ -235,7 +235,11 @@ mod tests {
         let s = amplitude_spectrum(&x, 12_000.0).unwrap();
         assert_eq!(s.amplitudes.len(), 6001);
         assert!((s.frequency_step - 1.0).abs() < 1e-12);
-        assert!((s.amplitudes[162] - 3.0).abs() < 1e-9, "{}", s.amplitudes[162]);
+        assert!(
+            (s.amplitudes[162] - 3.0).abs() < 1e-9,
+            "{}",
+            s.amplitudes[162]
+        );
         assert!((s.amplitudes[161] - 1.5).abs() < 1e-9);
         assert!(s.amplitudes[170] < 1e-9);
         let line = s.strongest_line(100.0, 600.0).unwrap();
@@ -282,7 +286,10 @@ mod tests {
             })
             .collect();
         let plain = amplitude_spectrum(&x, fs).unwrap();
-        assert!(plain.amplitudes[162] < 1e-6, "no line at 162 Hz before demodulation");
+        assert!(
+            plain.amplitudes[162] < 1e-6,
+            "no line at 162 Hz before demodulation"
+        );
         let s = envelope_spectrum(&x, fs, None).unwrap();
         let line = s.strongest_line(100.0, 600.0).unwrap();
         assert_eq!(line.bin, 162);
