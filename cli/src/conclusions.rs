@@ -155,6 +155,8 @@ pub fn spearman(x: &[f64], y: &[f64]) -> f64 {
 }
 
 type Curve = Vec<(f64, Statistics)>;
+/// A test of one statistic on one curve: None if the curve is too short, else (satisfied, note).
+type CurveTest = dyn Fn(&Curve, usize) -> Option<(bool, String)>;
 
 /// Three significant digits.
 fn g3(v: f64) -> String {
@@ -187,7 +189,7 @@ fn tally(
     curves: &BTreeMap<i64, (f64, Curve)>,
     stats: &[usize],
     key_label: &dyn Fn(f64) -> String,
-    test: &dyn Fn(&Curve, usize) -> Option<(bool, String)>,
+    test: &CurveTest,
 ) -> Claim {
     let mut claim = Claim {
         description,

@@ -69,7 +69,7 @@ pub fn csv_header() -> String {
 
 impl SweepRow {
     /// One CSV line (no newline).
-    pub fn to_csv(&self) -> String {
+    pub fn to_csv(self) -> String {
         let p = self.point;
         let mut cells = vec![
             format!("{}", p.width_mm),
