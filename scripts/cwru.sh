@@ -12,5 +12,10 @@ mkdir -p "$out"
 scripts/venv.sh
 cargo run -q -p bearing-packaging
 .venv/bin/python scripts/simulate_cwru.py target/fmu/bearing.fmu "$out/cwru.csv"
+rm -f "$out/cwru.png"
 cargo run -q -p bearing-cli --release -- plot "$out/cwru.csv" --out "$out/cwru.png"
+if [ ! -s "$out/cwru.png" ]; then
+    echo "scripts/cwru.sh: bearing plot wrote no $out/cwru.png" >&2
+    exit 1
+fi
 echo "wrote $out/cwru.csv and $out/cwru.png" >&2

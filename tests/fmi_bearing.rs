@@ -382,3 +382,58 @@ fn all_34_exported_functions_answer() {
     assert_eq!(errors.len(), 4, "{errors:?}");
     assert!(log.entries().iter().all(|e| e.format == "%s"));
 }
+
+#[test]
+fn physics_at_the_edges_completes_or_discards_in_bounded_time() {
+    type Setup = fn(&F);
+    let cases: [(&str, Setup); 7] = [
+        ("load 0", |f| {
+            assert_eq!(f.set_real(&[vr::LOAD_X], &[0.0]), OK)
+        }),
+        ("load 50 kN", |f| {
+            assert_eq!(f.set_real(&[vr::LOAD_X, vr::LOAD_Y], &[5e4, -5e4]), OK)
+        }),
+        ("speed 0", |f| {
+            assert_eq!(f.set_real(&[vr::SHAFT_SPEED], &[0.0]), OK)
+        }),
+        ("reverse speed", |f| {
+            assert_eq!(f.set_real(&[vr::SHAFT_SPEED], &[-188.0]), OK)
+        }),
+        ("W just below d", |f| {
+            assert_eq!(f.set_real(&[vr::DEFECT_WIDTH], &[7.999e-3]), OK)
+        }),
+        ("clearance 0", |f| {
+            assert_eq!(f.set_real(&[vr::RADIAL_CLEARANCE], &[0.0]), OK)
+        }),
+        ("zero start, 15,500 rpm", |f| {
+            assert_eq!(f.set_boolean(&[vr::START_AT_EQUILIBRIUM], &[fmi2False]), OK);
+            assert_eq!(f.set_real(&[vr::SHAFT_SPEED], &[1623.0]), OK);
+        }),
+    ];
+    for (name, setup) in cases {
+        let started = std::time::Instant::now();
+        let f = F::new();
+        setup(&f);
+        assert_eq!(f.setup(None, 0.0, None), OK, "{name}");
+        assert_eq!(f.enter(), OK, "{name}");
+        assert_eq!(f.exit(), OK, "{name}: {:?}", f.log.entries().last());
+        let mut completed = 0;
+        for k in 0..120u32 {
+            match f.do_step(f64::from(k) * DT, DT) {
+                OK => completed += 1,
+                DISCARD => {
+                    assert!(f.terminated());
+                    break;
+                }
+                other => panic!(
+                    "{name}: step {k} returned {other:?}: {:?}",
+                    f.log.entries().last()
+                ),
+            }
+        }
+        assert!(fmu_outputs(&f).iter().all(|v| v.is_finite()), "{name}");
+        let elapsed = started.elapsed();
+        println!("{name}: {completed} of 120 steps in {elapsed:?}");
+        assert!(elapsed.as_secs() < 30, "{name} took {elapsed:?}");
+    }
+}

@@ -293,3 +293,20 @@ def test_a_panic_inside_the_fmu_is_an_error_and_python_survives(make_slave, unzi
     slave.reset()
     initialize(slave)
     assert len(run(slave, vrs, 0, 10)) == 10
+
+
+def test_the_same_run_in_two_processes_is_bit_identical(fmu_path, tmp_path):
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; from fmpy import simulate_fmu; "
+        "r = simulate_fmu(sys.argv[1], stop_time=0.05, output_interval=1/12000, "
+        "output=['x', 'y', 'ax', 'contact_force', 'loaded_balls']); "
+        "open(sys.argv[2], 'wb').write(r.tobytes())"
+    )
+    for i in range(2):
+        subprocess.run([sys.executable, "-c", code, fmu_path, str(tmp_path / f"run{i}.bin")], check=True)
+    first, second = (tmp_path / "run0.bin").read_bytes(), (tmp_path / "run1.bin").read_bytes()
+    assert len(first) >= 601 * 5 * 4, "601 rows of time and 5 outputs"
+    assert first == second
