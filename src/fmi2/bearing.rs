@@ -62,15 +62,6 @@ fn not_a(kind: &str, vr: fmi2ValueReference) -> ModelFault {
 }
 
 impl BearingFmu {
-    fn set_inputs(&mut self, inputs: Inputs) -> Result<(), ModelFault> {
-        match &mut self.simulation {
-            Some(sim) => sim.set_inputs(inputs).map_err(fault)?,
-            None => inputs.validate(&self.params).map_err(fault)?,
-        }
-        self.inputs = inputs;
-        Ok(())
-    }
-
     /// The simulation once initialized (tests and tools that link the crate).
     pub fn simulation(&self) -> Option<&Simulation> {
         self.simulation.as_ref()
@@ -96,49 +87,47 @@ impl FmuModel for BearingFmu {
     }
 
     fn set_real(&mut self, r: fmi2ValueReference, value: f64) -> Result<(), ModelFault> {
-        let p = &mut self.params;
-        match r {
-            vr::LOAD_X => {
-                return self.set_inputs(Inputs {
-                    load_x: value,
-                    ..self.inputs
-                })
+        self.set_reals(&[r], &[value])
+    }
+
+    /// All values into copies of the parameters, inputs and settings, then one validated
+    /// [`Simulation::set_inputs`]: atomic without copying the simulation.
+    fn set_reals(&mut self, vrs: &[fmi2ValueReference], values: &[f64]) -> Result<(), ModelFault> {
+        let (mut p, mut i, mut s) = (self.params, self.inputs, self.settings);
+        for (r, value) in vrs.iter().zip(values) {
+            let value = *value;
+            match *r {
+                vr::LOAD_X => i.load_x = value,
+                vr::LOAD_Y => i.load_y = value,
+                vr::SHAFT_SPEED => i.shaft_speed = value,
+                vr::DEFECT_WIDTH => i.defect_width = value,
+                vr::BALL_DIAMETER => p.ball_diameter = value,
+                vr::PITCH_DIAMETER => p.pitch_diameter = value,
+                vr::BORE_DIAMETER => p.bore_diameter = value,
+                vr::CONTACT_ANGLE => p.contact_angle = value,
+                vr::RADIAL_CLEARANCE => p.radial_clearance = value,
+                vr::GROOVE_CONFORMITY_INNER => p.groove_conformity_inner = value,
+                vr::GROOVE_CONFORMITY_OUTER => p.groove_conformity_outer = value,
+                vr::CONTACT_STIFFNESS_OVERRIDE => p.contact_stiffness_override = value,
+                vr::INNER_RING_MASS => p.inner_ring_mass = value,
+                vr::DAMPING => p.damping = value,
+                vr::ECCENTRICITY => p.eccentricity = value,
+                vr::DEFECT_DEPTH => p.defect_depth = value,
+                vr::DEFECT_START_ANGLE => p.defect_start_angle = value,
+                vr::BALL_START_ANGLE => p.ball_start_angle = value,
+                vr::NEWMARK_STEP => s.newmark_step = value,
+                other => return Err(not_a("Real", other)),
             }
-            vr::LOAD_Y => {
-                return self.set_inputs(Inputs {
-                    load_y: value,
-                    ..self.inputs
-                })
-            }
-            vr::SHAFT_SPEED => {
-                return self.set_inputs(Inputs {
-                    shaft_speed: value,
-                    ..self.inputs
-                })
-            }
-            vr::DEFECT_WIDTH => {
-                return self.set_inputs(Inputs {
-                    defect_width: value,
-                    ..self.inputs
-                })
-            }
-            vr::BALL_DIAMETER => p.ball_diameter = value,
-            vr::PITCH_DIAMETER => p.pitch_diameter = value,
-            vr::BORE_DIAMETER => p.bore_diameter = value,
-            vr::CONTACT_ANGLE => p.contact_angle = value,
-            vr::RADIAL_CLEARANCE => p.radial_clearance = value,
-            vr::GROOVE_CONFORMITY_INNER => p.groove_conformity_inner = value,
-            vr::GROOVE_CONFORMITY_OUTER => p.groove_conformity_outer = value,
-            vr::CONTACT_STIFFNESS_OVERRIDE => p.contact_stiffness_override = value,
-            vr::INNER_RING_MASS => p.inner_ring_mass = value,
-            vr::DAMPING => p.damping = value,
-            vr::ECCENTRICITY => p.eccentricity = value,
-            vr::DEFECT_DEPTH => p.defect_depth = value,
-            vr::DEFECT_START_ANGLE => p.defect_start_angle = value,
-            vr::BALL_START_ANGLE => p.ball_start_angle = value,
-            vr::NEWMARK_STEP => self.settings.newmark_step = value,
-            other => return Err(not_a("Real", other)),
         }
+        // Parameters and settings change only before initialization (the glue's rule), where
+        // they are plain values; the inputs are validated against the new parameters.
+        if i != self.inputs {
+            match &mut self.simulation {
+                Some(sim) => sim.set_inputs(i).map_err(fault)?,
+                None => i.validate(&p).map_err(fault)?,
+            }
+        }
+        (self.params, self.inputs, self.settings) = (p, i, s);
         Ok(())
     }
 

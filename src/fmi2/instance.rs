@@ -253,10 +253,6 @@ impl<M: FmuModel> Instance<M> {
         Ok(fmi2Status::fmi2OK)
     }
 
-    fn lookup_all(vrs: &[fmi2ValueReference], kind: Kind) -> Result<Vec<&'static Variable>, Fault> {
-        vrs.iter().map(|vr| M::info().lookup(*vr, kind)).collect()
-    }
-
     /// Checks that every value reference names a variable of this kind and recalculates the
     /// outputs if any is one and they are stale. Allocation-free: fmi2Get* runs every step.
     fn prepare_get(&mut self, vrs: &[fmi2ValueReference], kind: Kind) -> Result<(), Fault> {
@@ -331,20 +327,21 @@ impl<M: FmuModel> Instance<M> {
         Ok(fmi2Status::fmi2OK)
     }
 
-    /// Applies checked values: a single value directly (a model's set is atomic), several on a
-    /// copy that replaces the model only when all were accepted, so a refusal changes nothing.
+    /// Applies checked values one by one: a single value directly (a model's set is atomic),
+    /// several on a copy that replaces the model only when all were accepted, so a refusal changes
+    /// nothing.
     fn apply<T: Copy>(
         &mut self,
-        variables: &[&'static Variable],
+        vrs: &[fmi2ValueReference],
         values: &[T],
         set: impl Fn(&mut M, fmi2ValueReference, T) -> Result<(), super::model::ModelFault>,
     ) -> Result<(), Fault> {
-        if let ([v], [x]) = (variables, values) {
-            set(&mut self.core.model, v.value_reference, *x).map_err(|e| Fault::Model(e.0))?;
+        if let ([vr], [x]) = (vrs, values) {
+            set(&mut self.core.model, *vr, *x).map_err(|e| Fault::Model(e.0))?;
         } else {
             let mut trial = self.core.model.clone();
-            for (v, x) in variables.iter().zip(values) {
-                set(&mut trial, v.value_reference, *x).map_err(|e| Fault::Model(e.0))?;
+            for (vr, x) in vrs.iter().zip(values) {
+                set(&mut trial, *vr, *x).map_err(|e| Fault::Model(e.0))?;
             }
             self.core.model = trial;
         }
@@ -352,36 +349,44 @@ impl<M: FmuModel> Instance<M> {
         Ok(())
     }
 
-    fn settable(
+    /// Checks, without allocating (fmi2SetReal of the inputs runs every step), that every value
+    /// reference names a variable of this kind that may be set now; `check` sees each value.
+    fn check_settable<T: Copy>(
         &self,
         vrs: &[fmi2ValueReference],
+        values: &[T],
         kind: Kind,
-    ) -> Result<Vec<&'static Variable>, Fault> {
-        let variables = Self::lookup_all(vrs, kind)?;
-        for v in &variables {
+        check: impl Fn(&'static Variable, T) -> Result<(), Fault>,
+    ) -> Result<(), Fault> {
+        for (vr, x) in vrs.iter().zip(values) {
+            let v = M::info().lookup(*vr, kind)?;
             v.check_settable(self.core.state)?;
+            check(v, *x)?;
         }
-        Ok(variables)
+        Ok(())
     }
 
-    /// fmi2SetReal.
+    /// fmi2SetReal: all values checked first, then set together ([`FmuModel::set_reals`]).
     pub fn set_real(
         &mut self,
         vrs: &[fmi2ValueReference],
         values: &[f64],
     ) -> Result<fmi2Status, Fault> {
-        let variables = self.settable(vrs, Kind::Real)?;
-        for (v, x) in variables.iter().zip(values) {
+        self.check_settable(vrs, values, Kind::Real, |v, x| {
             #[cfg(feature = "panic-test")]
-            if *x == super::PANIC_TEST_VALUE {
+            if x == super::PANIC_TEST_VALUE {
                 panic!(
                     "panic-test: {} = {x} provoked a panic inside fmi2SetReal",
                     v.name
                 );
             }
-            v.check_real(*x)?;
-        }
-        self.apply(&variables, values, M::set_real)?;
+            v.check_real(x)
+        })?;
+        self.core
+            .model
+            .set_reals(vrs, values)
+            .map_err(|e| Fault::Model(e.0))?;
+        self.core.dirty = true;
         Ok(fmi2Status::fmi2OK)
     }
 
@@ -391,11 +396,8 @@ impl<M: FmuModel> Instance<M> {
         vrs: &[fmi2ValueReference],
         values: &[i32],
     ) -> Result<fmi2Status, Fault> {
-        let variables = self.settable(vrs, Kind::Integer)?;
-        for (v, x) in variables.iter().zip(values) {
-            v.check_integer(*x)?;
-        }
-        self.apply(&variables, values, M::set_integer)?;
+        self.check_settable(vrs, values, Kind::Integer, |v, x| v.check_integer(x))?;
+        self.apply(vrs, values, M::set_integer)?;
         Ok(fmi2Status::fmi2OK)
     }
 
@@ -405,9 +407,8 @@ impl<M: FmuModel> Instance<M> {
         vrs: &[fmi2ValueReference],
         values: &[i32],
     ) -> Result<fmi2Status, Fault> {
-        let variables = self.settable(vrs, Kind::Boolean)?;
-        let booleans: Vec<bool> = values.iter().map(|b| *b != 0).collect();
-        self.apply(&variables, &booleans, M::set_boolean)?;
+        self.check_settable(vrs, values, Kind::Boolean, |_, _| Ok(()))?;
+        self.apply(vrs, values, |m, vr, b| m.set_boolean(vr, b != 0))?;
         Ok(fmi2Status::fmi2OK)
     }
 

@@ -75,6 +75,19 @@ pub trait FmuModel: Clone + Send + 'static {
 
     /// Sets a Real variable (see the trait's contract).
     fn set_real(&mut self, vr: fmi2ValueReference, value: f64) -> Result<(), ModelFault>;
+    /// Sets several Real variables, all or nothing (fmi2SetReal with n > 1, e.g. every input at
+    /// every step). The default applies them to a copy of the model; a model can do better.
+    fn set_reals(&mut self, vrs: &[fmi2ValueReference], values: &[f64]) -> Result<(), ModelFault> {
+        if let ([vr], [x]) = (vrs, values) {
+            return self.set_real(*vr, *x);
+        }
+        let mut trial = self.clone();
+        for (vr, x) in vrs.iter().zip(values) {
+            trial.set_real(*vr, *x)?;
+        }
+        *self = trial;
+        Ok(())
+    }
     /// Sets an Integer variable.
     fn set_integer(&mut self, vr: fmi2ValueReference, value: i32) -> Result<(), ModelFault>;
     /// Sets a Boolean variable.

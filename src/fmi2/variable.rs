@@ -177,15 +177,15 @@ impl Variable {
                 value,
             });
         }
-        self.check_range(value, &number(value))
+        self.check_range(value)
     }
 
     /// min/max of an Integer value.
     pub fn check_integer(&'static self, value: i32) -> Result<(), Fault> {
-        self.check_range(f64::from(value), &value.to_string())
+        self.check_range(f64::from(value))
     }
 
-    fn check_range(&'static self, value: f64, shown: &str) -> Result<(), Fault> {
+    fn check_range(&'static self, value: f64) -> Result<(), Fault> {
         let below = self.min.is_some_and(|lo| value < lo);
         let above = self.max.is_some_and(|hi| value > hi);
         if below || above {
@@ -197,7 +197,7 @@ impl Variable {
             };
             return Err(Fault::OutOfRange {
                 variable: self,
-                value: shown.to_string(),
+                value: number(value),
                 limit,
             });
         }
