@@ -638,10 +638,11 @@ pub unsafe fn free_fmu_state<M: FmuModel>(
                 return Ok(fmi2Status::fmi2OK);
             }
             saved::<M>(*slot, "*FMUstate")?.clear_magic();
+            // NULL first: a panic in the model's Drop still frees the memory while unwinding.
+            let p = std::mem::replace(slot, ptr::null_mut());
             // SAFETY: allocated by Box::into_raw in get_fmu_state or de_serialize_fmu_state, tag
             // checked just now; the host gives up the pointer.
-            drop(Box::from_raw((*slot).cast::<SavedState<M>>()));
-            *slot = ptr::null_mut();
+            drop(Box::from_raw(p.cast::<SavedState<M>>()));
             Ok(fmi2Status::fmi2OK)
         })
     }
