@@ -495,7 +495,7 @@ impl Sequence<'_> {
                 "fmi2SerializedFMUstateSize" => {
                     let st = self.state_arg();
                     let mut size = 0usize;
-                    self.note(format!("{name}"));
+                    self.note(name.to_string());
                     fmu::fmi2SerializedFMUstateSize(c, st, &mut size)
                 }
                 "fmi2SerializeFMUstate" => {

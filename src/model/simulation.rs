@@ -542,7 +542,8 @@ fn integrate_between_events<T: Tableau>(
     let events = system.defect_events(t_end);
     // Every defect event starts a solver step: more events than the budget can never complete,
     // so refuse at once rather than walk them (at absurd speeds there can be 10^290 in a step).
-    if !(events.count_bound() <= *budget as f64) {
+    let bound = events.count_bound();
+    if bound.is_nan() || bound > *budget as f64 {
         return Err(SolverError::TooManySteps {
             time_reached: system.start_time(),
             cap: *budget,
