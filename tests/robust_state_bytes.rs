@@ -301,3 +301,34 @@ fn every_body_byte_overwritten_and_rechecksummed_is_refused_or_steps_safely() {
     assert!(refused > 0 && accepted > 0);
     f.free_state(&mut state);
 }
+
+/// Not a test of its own: writes the seed corpus of fuzz/fuzz_targets/deserialize_state.rs into
+/// the directory ROBUST_FUZZ_CORPUS names (does nothing otherwise). Mode byte 0: the bytes as
+/// given; 1: a body that the target wraps with a valid header and checksum.
+#[test]
+fn write_fuzz_corpus() {
+    let Ok(dir) = std::env::var("ROBUST_FUZZ_CORPUS") else {
+        return;
+    };
+    std::fs::create_dir_all(&dir).unwrap();
+    let (f, mut state, bytes) = saved_run();
+    let mut seeds = vec![(0u8, bytes.clone()), (1, body(&bytes).to_vec())];
+    // A Newmark run, and an instance before initialization.
+    let newmark = Fmu::new("newmark");
+    newmark.ok(newmark.setup(Some(1e-6), 0.0, Some(1.0)), "setup");
+    newmark.ok(newmark.enter_init(), "enter");
+    newmark.ok(newmark.set_integer(&[vr::SOLVER], &[1]), "solver");
+    newmark.ok(newmark.exit_init(), "exit");
+    newmark.ok(newmark.do_step(0.0, H), "step");
+    for fmu in [&newmark, &Fmu::new("fresh")] {
+        let mut s = fmu.get_state();
+        seeds.push((1, body(&fmu.serialize(s)).to_vec()));
+        fmu.ok(fmu.free_state(&mut s), "free");
+    }
+    for (i, (mode, b)) in seeds.into_iter().enumerate() {
+        let mut data = vec![mode];
+        data.extend(b);
+        std::fs::write(format!("{dir}/seed-{i}"), data).unwrap();
+    }
+    f.free_state(&mut state);
+}
