@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The tests: every cargo test of the workspace, the C-boundary tests again under valgrind
-# (scripts/memcheck.sh), the panic-guard tests with the test-only `panic-test` feature, then the fmpy tests of target/fmu/bearing.fmu (tests/python) in the
+# (scripts/memcheck.sh), the panic-guard tests with the test-only `panic-test` feature, a short
+# cargo-fuzz run (scripts/fuzz.sh), then the fmpy tests of target/fmu/bearing.fmu (tests/python) in the
 # project-local .venv. Needs only the Rust toolchain and python3.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -15,10 +16,15 @@ scripts/memcheck.sh
 
 echo "== cargo test --features panic-test --test fmi_panic (the panic guard on the real FMU)" >&2
 cargo test --features panic-test --test fmi_panic
+echo "== cargo test --features panic-test --test robust_panic (panics in 4 threads, recovered bit for bit)" >&2
+cargo test --features panic-test --test robust_panic
 # The same feature's cdylib for the fmpy panic test; kept apart so it never lands in the FMU.
 cargo build --lib --features panic-test
 mkdir -p target/panic-test
 cp target/debug/libbearing.so target/panic-test/bearing.so
+
+echo "== cargo-fuzz: fmi2DeSerializeFMUstate for 30 s (scripts/fuzz.sh)" >&2
+scripts/fuzz.sh
 
 echo "== building target/fmu/bearing.fmu (release)" >&2
 cargo run -q -p bearing-packaging
