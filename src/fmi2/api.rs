@@ -240,14 +240,14 @@ unsafe fn saved<'a, M: FmuModel>(
 // ---------------------------------------------------------------------------------------------
 // Platform, version, instances
 
-/// fmi2GetTypesPlatform: "default".
+/// fmi2GetTypesPlatform: "default" (static; guarded like every other export all the same).
 pub fn get_types_platform() -> *const c_char {
-    TYPES_PLATFORM.as_ptr()
+    guard(|_| TYPES_PLATFORM.as_ptr(), || TYPES_PLATFORM.as_ptr())
 }
 
 /// fmi2GetVersion: "2.0".
 pub fn get_version() -> *const c_char {
-    VERSION.as_ptr()
+    guard(|_| VERSION.as_ptr(), || VERSION.as_ptr())
 }
 
 /// fmi2Instantiate: NULL (with a logged reason, when there is a logger) for a missing callback

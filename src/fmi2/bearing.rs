@@ -301,4 +301,7 @@ impl BearingFmu {
     }
 }
 
+// The C functions of bearing.so. A crate that links this one to export a model of its own turns
+// the default feature `fmu-exports` off, so that only its own fmi2* symbols exist.
+#[cfg(feature = "fmu-exports")]
 crate::fmi2_export!(BearingFmu);
