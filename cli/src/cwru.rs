@@ -27,7 +27,7 @@ use serde_json::json;
 
 use crate::error::CliError;
 use crate::mat::{read_cwru, Channel};
-use crate::plot::{draw_figure, min_max_decimated, Panel, Series};
+use crate::plot::{draw_figure, min_max_decimated, Marker, Panel, Series};
 use crate::run::RunSpec;
 use crate::simulate::inner_race_markers;
 
@@ -186,7 +186,7 @@ pub fn width_from_file_name(path: &Path) -> Option<f64> {
     (digits.len() == 3)
         .then(|| digits.parse::<f64>().ok())
         .flatten()
-        .map(|mils| mils * 0.0254)
+        .map(|mils| (mils * 254.0).round() / 10_000.0) // 1 mil = 0.0254 mm, to 0.1 µm
 }
 
 fn statistics_json(s: &Statistics) -> serde_json::Value {
@@ -351,7 +351,7 @@ pub fn cwru(job: &CwruJob) -> Result<serde_json::Value, CliError> {
             ..Default::default()
         },
         Panel {
-            title: format!("(b) simulated, W = {width_mm:.4} mm: first {shown} s"),
+            title: format!("(b) simulated, W = {width_mm} mm: first {shown} s"),
             x_label: "time (s)".into(),
             y_label: "acceleration (g)".into(),
             series: vec![time_series(&simulated_g, 3)],
@@ -366,7 +366,21 @@ pub fn cwru(job: &CwruJob) -> Result<serde_json::Value, CliError> {
             x_label: "frequency (Hz)".into(),
             y_label: "envelope amplitude (g)".into(),
             series: vec![envelope_series(&envelope, 0)],
-            markers: inner_race_markers(&f, 3),
+            markers: inner_race_markers(&f, 3)
+                .into_iter()
+                .chain([
+                    Marker {
+                        x: f.bpfo.abs(),
+                        label: "BPFO".into(),
+                        color: 4,
+                    },
+                    Marker {
+                        x: 2.0 * f.bsf.abs(),
+                        label: "2BSF".into(),
+                        color: 1,
+                    },
+                ])
+                .collect(),
             x_range: Some((0.0, ENVELOPE_PEAK_BAND.1)),
         },
         Panel {

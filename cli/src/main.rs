@@ -23,6 +23,14 @@ use crate::options::BearingOptions;
 use crate::run::RunSpec;
 use crate::sweep::{Figure, SweepJob};
 
+/// Prints a line to stdout, ignoring a closed pipe (`bearing ... | head` must not panic).
+macro_rules! say {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stdout(), $($arg)*);
+    }};
+}
+
 #[derive(Parser, Debug)]
 #[command(name = "bearing", version, about, long_about = None)]
 struct Cli {
@@ -172,7 +180,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
                 sample_rate: record.sample_rate,
             };
             let report = simulate::simulate(&spec, &out)?;
-            println!(
+            say!(
                 "wrote {0}/signal.csv, {0}/statistics.json, {0}/signal.png\n\
                  kurtosis {1:.3}, crest factor {2:.3}, RMS {3:.4} m/s², BPFI {4:.2} Hz",
                 out.display(),
@@ -184,7 +192,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
         }
         Command::Plot { csv, out } => {
             csvplot::plot_csv(&csv, &out)?;
-            println!("wrote {}", out.display());
+            say!("wrote {}", out.display());
         }
         Command::Sweep {
             figure,
@@ -235,7 +243,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
                 sweep::plot_figure(*figure, rows, &png)?;
             }
             let total: usize = outcome.rows.values().map(Vec::len).sum();
-            println!(
+            say!(
                 "{} runs in {:.1} s ({} already done), {} rows in {}",
                 outcome.computed,
                 outcome.seconds,
@@ -261,7 +269,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
                 let path = out.join("conclusions.md");
                 std::fs::write(&path, md).map_err(|e| CliError::io(&path, e))?;
                 for c in &conclusions {
-                    println!("conclusion {}: {:?}", c.number, c.verdict());
+                    say!("conclusion {}: {:?}", c.number, c.verdict());
                 }
             }
         }
@@ -290,7 +298,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
                 simulated_duration,
             };
             let report = cwru::cwru(&job)?;
-            println!(
+            say!(
                 "{}: {} rpm, envelope peak {:.2} Hz (BPFI {:.2} Hz), diagnosis: {}\nwrote {}/report.json, {}/cwru.png",
                 job.file.display(),
                 report["rpm"],

@@ -156,21 +156,39 @@ where
         .label_style(("sans-serif", 13))
         .axis_desc_style(("sans-serif", 14))
         .light_line_style(WHITE)
-        .y_label_formatter(&|v| format_tick(*v))
-        .x_label_formatter(&|v| format_tick(*v))
+        .y_label_formatter(&|v| format_tick(snap_to_zero(*v, y_hi - y_lo)))
+        .x_label_formatter(&|v| format_tick(snap_to_zero(*v, x_hi - x_lo)))
         .draw()?;
-    for marker in &panel.markers {
-        if marker.x < x_lo || marker.x > x_hi {
-            continue;
-        }
+    let mut visible: Vec<&Marker> = panel
+        .markers
+        .iter()
+        .filter(|m| m.x >= x_lo && m.x <= x_hi)
+        .collect();
+    visible.sort_by(|a, b| a.x.total_cmp(&b.x));
+    // labels closer than 5 % of the axis to the previous one on the same row move a row down
+    let mut row_ends: Vec<f64> = Vec::new();
+    for marker in visible {
         let color = palette(marker.color).mix(0.55);
         chart.draw_series(LineSeries::new(
             vec![(marker.x, y_lo), (marker.x, y_hi)],
             color.stroke_width(1),
         ))?;
+        if marker.label.is_empty() {
+            continue;
+        }
+        let width = 0.05 * (x_hi - x_lo);
+        let row = row_ends
+            .iter()
+            .position(|&end| marker.x >= end)
+            .unwrap_or(row_ends.len());
+        if row == row_ends.len() {
+            row_ends.push(f64::NEG_INFINITY);
+        }
+        row_ends[row] = marker.x + width;
+        let y = y_hi - row as f64 * 0.05 * (y_hi - y_lo);
         chart.draw_series(std::iter::once(Text::new(
             marker.label.clone(),
-            (marker.x, y_hi),
+            (marker.x, y),
             ("sans-serif", 12).into_font().color(&palette(marker.color)),
         )))?;
     }
@@ -198,6 +216,15 @@ where
             .draw()?;
     }
     Ok(())
+}
+
+/// A tick a rounding error away from zero (relative to the axis span) is zero.
+fn snap_to_zero(v: f64, span: f64) -> f64 {
+    if v.abs() <= 1e-9 * span.abs() {
+        0.0
+    } else {
+        v
+    }
 }
 
 /// Tick text: plain decimals for ordinary magnitudes, scientific notation for tiny or huge ones.
@@ -291,6 +318,8 @@ mod tests {
         assert_eq!(format_tick(2.50), "2.5");
         assert_eq!(format_tick(0.0125), "0.0125");
         assert_eq!(format_tick(2.9e-5), "2.9e-5");
+        assert_eq!(format_tick(snap_to_zero(-1.1e-16, 1.4)), "0");
+        assert_eq!(format_tick(snap_to_zero(2e-7, 1e-6)), "2.0e-7");
     }
 
     #[test]
