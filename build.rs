@@ -102,29 +102,40 @@ fn main() {
     let root = PathBuf::from(std::env::var("CARGO_MANIFEST_DIR").expect("CARGO_MANIFEST_DIR"));
     let out_dir = PathBuf::from(std::env::var("OUT_DIR").expect("OUT_DIR"));
     let version = std::env::var("CARGO_PKG_VERSION").expect("CARGO_PKG_VERSION");
+    generate(&root, &root, &out_dir, &version);
+}
+
+/// The generator, shared by every model's build script ("one glue, two models"): another crate's
+/// build.rs includes this file as a module (`#[path = "../build.rs"] mod fmi2_codegen;`) and calls
+/// this with its own `model_dir`. `model_dir` holds modelDescription/variables.toml and
+/// modelDescription/documentation.html; `glue_dir` is this crate's root (for this generator and
+/// src/fmi2/categories.rs). Output goes to `out_dir/<modelIdentifier>/`. The generated Rust code
+/// names the glue as `crate::fmi2`, so the including crate has the glue at its root
+/// (`pub use bearing::fmi2;`).
+pub fn generate(model_dir: &Path, glue_dir: &Path, out_dir: &Path, version: &str) {
     for file in [
-        "build.rs",
-        "modelDescription/variables.toml",
-        "modelDescription/documentation.html",
-        "src/fmi2/categories.rs",
+        glue_dir.join("build.rs"),
+        glue_dir.join("src/fmi2/categories.rs"),
+        model_dir.join("modelDescription/variables.toml"),
+        model_dir.join("modelDescription/documentation.html"),
     ] {
-        println!("cargo:rerun-if-changed={file}");
+        println!("cargo:rerun-if-changed={}", file.display());
     }
-    let spec_path = root.join("modelDescription/variables.toml");
+    let spec_path = model_dir.join("modelDescription/variables.toml");
     let text = std::fs::read_to_string(&spec_path)
         .unwrap_or_else(|e| panic!("cannot read {}: {e}", spec_path.display()));
     let spec: Spec =
         toml::from_str(&text).unwrap_or_else(|e| panic!("{}: {e}", spec_path.display()));
     let starts = check(&spec);
 
-    let unguided = model_description_xml(&spec, &starts, &version, "");
+    let unguided = model_description_xml(&spec, &starts, version, "");
     let guid = guid_of(&unguided);
-    let xml = model_description_xml(&spec, &starts, &version, &guid);
+    let xml = model_description_xml(&spec, &starts, version, &guid);
 
-    let template_path = root.join("modelDescription/documentation.html");
+    let template_path = model_dir.join("modelDescription/documentation.html");
     let template = std::fs::read_to_string(&template_path)
         .unwrap_or_else(|e| panic!("cannot read {}: {e}", template_path.display()));
-    let html = documentation_html(&spec, &starts, &template, &version, &guid);
+    let html = documentation_html(&spec, &starts, &template, version, &guid);
 
     let dir = out_dir.join(&spec.model.identifier);
     std::fs::create_dir_all(&dir).expect("create OUT_DIR/<identifier>");
