@@ -405,7 +405,8 @@ impl Simulation {
             self.cage_angle,
         );
         let (a, contact) = system.evaluate(self.time, &self.motion.q, &self.motion.v);
-        let f = characteristic_frequencies(self.model.params(), self.inputs.shaft_speed);
+        // Frequencies are magnitudes: a reverse-running shaft passes its defect just as often.
+        let f = characteristic_frequencies(self.model.params(), self.inputs.shaft_speed.abs());
         Outputs {
             x: self.motion.q[0],
             y: self.motion.q[1],
@@ -502,6 +503,6 @@ impl Simulation {
 fn memory_is_sane(m: &AdaptiveMemory<2>) -> bool {
     m.next_step.is_finite()
         && m.next_step >= 0.0
-        && m.previous_error.is_finite()
-        && m.previous_error > 0.0
+        && m.log_previous_error.is_finite()
+        && m.log_previous_error <= 0.0
 }
