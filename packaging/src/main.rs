@@ -1,18 +1,24 @@
-//! Builds the FMU: `cargo run -p bearing-packaging [-- --features panic-test --out PATH]`.
+//! Builds the FMUs: `cargo run -p bearing-packaging [-- --features panic-test --out PATH]` builds
+//! bearing.fmu; `cargo run -p bearing-packaging -- system` builds bearing.fmu, rotor.fmu and the
+//! SSP target/fmu/bearing_rotor.ssp that couples them.
 //!
-//! 1. `cargo build --release --lib -p bearing` (the cdylib, release profile),
+//! Per FMU:
+//! 1. `cargo build --release --lib -p <crate>` (the cdylib, release profile; each crate on its own,
+//!    so that the bearing is built with its fmi2* exports, see the feature without-fmi2-exports),
 //! 2. checks that the binary carries the GUID of the modelDescription.xml build.rs generated,
-//! 3. writes target/fmu/bearing.fmu (a zip, with fixed timestamps so that the same sources give
-//!    the same bytes): modelDescription.xml, binaries/<platform>/bearing.<ext>,
+//! 3. writes target/fmu/<identifier>.fmu (a zip, with fixed timestamps so that the same sources
+//!    give the same bytes): modelDescription.xml, binaries/<platform>/<identifier>.<ext>,
 //!    documentation/index.html.
+//!
+//! The SSP: ssp/SystemStructure.ssd as SystemStructure.ssd, and resources/bearing.fmu and
+//! resources/rotor.fmu, the files the SSD's components name.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::{Command, ExitCode};
 
-use bearing::fmi2::bearing::variables::{
-    DOCUMENTATION_HTML, GUID, MODEL_DESCRIPTION_XML, MODEL_IDENTIFIER,
-};
+use bearing::fmi2::bearing::variables as bearing_fmu;
+use rotor::fmu::variables as rotor_fmu;
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
 
@@ -27,23 +33,55 @@ fn platform() -> Result<(&'static str, &'static str, &'static str), String> {
     }
 }
 
+/// What one FMU is made of: the crate that builds its binary and its generated interface.
+struct FmuSpec {
+    /// Cargo package (and library) name.
+    crate_name: &'static str,
+    identifier: &'static str,
+    guid: &'static str,
+    model_description: &'static str,
+    documentation: &'static str,
+}
+
+const BEARING: FmuSpec = FmuSpec {
+    crate_name: "bearing",
+    identifier: bearing_fmu::MODEL_IDENTIFIER,
+    guid: bearing_fmu::GUID,
+    model_description: bearing_fmu::MODEL_DESCRIPTION_XML,
+    documentation: bearing_fmu::DOCUMENTATION_HTML,
+};
+
+const ROTOR: FmuSpec = FmuSpec {
+    crate_name: "rotor",
+    identifier: rotor_fmu::MODEL_IDENTIFIER,
+    guid: rotor_fmu::GUID,
+    model_description: rotor_fmu::MODEL_DESCRIPTION_XML,
+    documentation: rotor_fmu::DOCUMENTATION_HTML,
+};
+
+/// The system structure of bearing_rotor.ssp.
+const SYSTEM_STRUCTURE: &str = include_str!("../../ssp/SystemStructure.ssd");
+
 struct Options {
     features: Option<String>,
     out: Option<PathBuf>,
+    system: bool,
 }
 
 fn parse_args() -> Result<Options, String> {
     let mut options = Options {
         features: None,
         out: None,
+        system: false,
     };
     let mut args = std::env::args().skip(1);
     while let Some(arg) = args.next() {
         match arg.as_str() {
             "--features" => options.features = Some(args.next().ok_or("--features needs a value")?),
             "--out" => options.out = Some(args.next().ok_or("--out needs a path")?.into()),
+            "system" => options.system = true,
             "-h" | "--help" => {
-                println!("usage: bearing-packaging [--features LIST] [--out PATH]\nbuilds target/fmu/bearing.fmu (release cdylib, modelDescription.xml, documentation)");
+                println!("usage: bearing-packaging [--features LIST] [--out PATH]\n       bearing-packaging system [--out PATH]\nbuilds target/fmu/bearing.fmu (release cdylib, modelDescription.xml, documentation);\nsystem: also target/fmu/rotor.fmu and target/fmu/bearing_rotor.ssp (--out: the .ssp)");
                 std::process::exit(0);
             }
             other => return Err(format!("unknown argument {other:?} (try --help)")),
@@ -52,12 +90,12 @@ fn parse_args() -> Result<Options, String> {
     Ok(options)
 }
 
-fn build(root: &Path, features: Option<&str>) -> Result<(), String> {
+fn build(root: &Path, crate_name: &str, features: Option<&str>) -> Result<(), String> {
     let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
     let mut command = Command::new(cargo);
     command
         .current_dir(root)
-        .args(["build", "--release", "--lib", "-p", "bearing"]);
+        .args(["build", "--release", "--lib", "-p", crate_name]);
     if let Some(f) = features {
         command.args(["--features", f]);
     }
@@ -67,53 +105,91 @@ fn build(root: &Path, features: Option<&str>) -> Result<(), String> {
     if status.success() {
         Ok(())
     } else {
-        Err(format!("cargo build --release failed ({status})"))
+        Err(format!(
+            "cargo build --release -p {crate_name} failed ({status})"
+        ))
     }
 }
 
-fn package(library: &Path, fmu: &Path, folder: &str, ext: &str) -> Result<(), String> {
+fn package(
+    spec: &FmuSpec,
+    library: &Path,
+    fmu: &Path,
+    folder: &str,
+    ext: &str,
+) -> Result<(), String> {
+    let guid = spec.guid;
     let binary =
         std::fs::read(library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
     // The XML below and the binary must come from the same build.rs run.
-    if !binary.windows(GUID.len()).any(|w| w == GUID.as_bytes()) {
+    if !binary.windows(guid.len()).any(|w| w == guid.as_bytes()) {
         return Err(format!(
-            "{} does not contain the GUID {GUID} of modelDescription.xml: stale build?",
+            "{} does not contain the GUID {guid} of modelDescription.xml: stale build?",
             library.display()
         ));
     }
-    if let Some(dir) = fmu.parent() {
+    let entries: [(String, &[u8]); 3] = [
+        (
+            "modelDescription.xml".into(),
+            spec.model_description.as_bytes(),
+        ),
+        (
+            format!("binaries/{folder}/{}.{ext}", spec.identifier),
+            &binary,
+        ),
+        (
+            "documentation/index.html".into(),
+            spec.documentation.as_bytes(),
+        ),
+    ];
+    write_zip(fmu, &entries)
+}
+
+/// A zip with fixed timestamps and permissions: the same inputs give the same bytes.
+fn write_zip(path: &Path, entries: &[(String, &[u8])]) -> Result<(), String> {
+    if let Some(dir) = path.parent() {
         std::fs::create_dir_all(dir)
             .map_err(|e| format!("cannot create {}: {e}", dir.display()))?;
     }
-    let file =
-        std::fs::File::create(fmu).map_err(|e| format!("cannot create {}: {e}", fmu.display()))?;
+    let file = std::fs::File::create(path)
+        .map_err(|e| format!("cannot create {}: {e}", path.display()))?;
     let mut zip = ZipWriter::new(file);
     let options = SimpleFileOptions::default()
         .compression_method(CompressionMethod::Deflated)
         .last_modified_time(DateTime::default())
         .unix_permissions(0o644);
-    let entries: [(String, &[u8]); 3] = [
-        (
-            "modelDescription.xml".into(),
-            MODEL_DESCRIPTION_XML.as_bytes(),
-        ),
-        (
-            format!("binaries/{folder}/{MODEL_IDENTIFIER}.{ext}"),
-            &binary,
-        ),
-        (
-            "documentation/index.html".into(),
-            DOCUMENTATION_HTML.as_bytes(),
-        ),
-    ];
     for (name, bytes) in entries {
         zip.start_file(name.as_str(), options)
             .and_then(|()| zip.write_all(bytes).map_err(Into::into))
-            .map_err(|e| format!("cannot write {name} into {}: {e}", fmu.display()))?;
+            .map_err(|e| format!("cannot write {name} into {}: {e}", path.display()))?;
     }
     zip.finish()
-        .map_err(|e| format!("cannot finish {}: {e}", fmu.display()))?;
+        .map_err(|e| format!("cannot finish {}: {e}", path.display()))?;
     Ok(())
+}
+
+/// Builds one FMU's binary and writes target/fmu/<identifier>.fmu (or `out`).
+fn build_fmu(
+    spec: &FmuSpec,
+    root: &Path,
+    target: &Path,
+    features: Option<&str>,
+    out: Option<PathBuf>,
+) -> Result<PathBuf, String> {
+    let (folder, prefix, ext) = platform()?;
+    build(root, spec.crate_name, features)?;
+    let library = target
+        .join("release")
+        .join(format!("{prefix}{}.{ext}", spec.crate_name));
+    let fmu = out.unwrap_or_else(|| target.join("fmu").join(format!("{}.fmu", spec.identifier)));
+    package(spec, &library, &fmu, folder, ext)?;
+    report(&fmu, &format!("GUID {}", spec.guid));
+    Ok(fmu)
+}
+
+fn report(path: &Path, what: &str) {
+    let size = std::fs::metadata(path).map(|m| m.len()).unwrap_or(0);
+    println!("wrote {} ({size} bytes, {what})", path.display());
 }
 
 fn run() -> Result<PathBuf, String> {
@@ -126,23 +202,51 @@ fn run() -> Result<PathBuf, String> {
         .map(PathBuf::from)
         .map(|t| if t.is_absolute() { t } else { root.join(t) })
         .unwrap_or_else(|| root.join("target"));
-    let (folder, prefix, ext) = platform()?;
-    build(&root, options.features.as_deref())?;
-    let library = target
-        .join("release")
-        .join(format!("{prefix}bearing.{ext}"));
-    let fmu = options
+    if !options.system {
+        return build_fmu(
+            &BEARING,
+            &root,
+            &target,
+            options.features.as_deref(),
+            options.out,
+        );
+    }
+    // One crate per cargo run, each packaged right after its build (see the module doc).
+    let mut entries: Vec<(String, Vec<u8>)> = vec![(
+        "SystemStructure.ssd".into(),
+        SYSTEM_STRUCTURE.as_bytes().to_vec(),
+    )];
+    for spec in [&BEARING, &ROTOR] {
+        let features = if spec.crate_name == "bearing" {
+            options.features.as_deref()
+        } else {
+            None
+        };
+        let fmu = build_fmu(spec, &root, &target, features, None)?;
+        let bytes =
+            std::fs::read(&fmu).map_err(|e| format!("cannot read {}: {e}", fmu.display()))?;
+        entries.push((format!("resources/{}.fmu", spec.identifier), bytes));
+    }
+    let ssp = options
         .out
-        .unwrap_or_else(|| target.join("fmu").join(format!("{MODEL_IDENTIFIER}.fmu")));
-    package(&library, &fmu, folder, ext)?;
-    Ok(fmu)
+        .unwrap_or_else(|| target.join("fmu").join("bearing_rotor.ssp"));
+    let borrowed: Vec<(String, &[u8])> = entries
+        .iter()
+        .map(|(name, bytes)| (name.clone(), bytes.as_slice()))
+        .collect();
+    write_zip(&ssp, &borrowed)?;
+    Ok(ssp)
 }
 
 fn main() -> ExitCode {
     match run() {
-        Ok(fmu) => {
-            let size = std::fs::metadata(&fmu).map(|m| m.len()).unwrap_or(0);
-            println!("wrote {} ({size} bytes, GUID {GUID})", fmu.display());
+        Ok(path) => {
+            if path.extension().is_some_and(|e| e == "ssp") {
+                report(
+                    &path,
+                    "SystemStructure.ssd, resources/bearing.fmu, resources/rotor.fmu",
+                );
+            }
             ExitCode::SUCCESS
         }
         Err(e) => {

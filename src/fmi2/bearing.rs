@@ -312,4 +312,9 @@ impl BearingFmu {
     }
 }
 
+// With `without-fmi2-exports` (set by rotor/, which links this crate into rotor.so) the functions
+// exist for Rust callers but are not the library's C symbols.
+#[cfg(not(feature = "without-fmi2-exports"))]
 crate::fmi2_export!(BearingFmu);
+#[cfg(feature = "without-fmi2-exports")]
+crate::fmi2_export!(unexported BearingFmu);

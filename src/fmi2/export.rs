@@ -4,17 +4,29 @@
 
 /// Exports the FMI 2.0 Co-Simulation functions for the model type `$model` (an
 /// [`FmuModel`](crate::fmi2::FmuModel)). Invoke it once per shared library.
+///
+/// `fmi2_export!(unexported Model)` defines the same 34 functions without `#[no_mangle]`: callable
+/// from Rust (tests, benches) under their FMI names, but not C symbols of the library, so that
+/// another cdylib linking this rlib can export its own model under the same names (rotor/).
 #[macro_export]
 macro_rules! fmi2_export {
+    (unexported $model:ty) => {
+        $crate::fmi2_export!(@all [] $model);
+    };
     ($model:ty) => {
+        $crate::fmi2_export!(@all [no_mangle] $model);
+    };
+    (@all [$($symbol:ident)?] $model:ty) => {
         /// fmi2GetTypesPlatform: "default".
-        #[no_mangle]
+        $(#[$symbol])?
+        #[allow(non_snake_case)] // the FMI names, also when not exported
         pub extern "C" fn fmi2GetTypesPlatform() -> *const ::std::ffi::c_char {
             $crate::fmi2::api::get_types_platform()
         }
 
         /// fmi2GetVersion: "2.0".
-        #[no_mangle]
+        $(#[$symbol])?
+        #[allow(non_snake_case)] // the FMI names, also when not exported
         pub extern "C" fn fmi2GetVersion() -> *const ::std::ffi::c_char {
             $crate::fmi2::api::get_version()
         }
@@ -23,7 +35,8 @@ macro_rules! fmi2_export {
         ///
         /// # Safety
         /// As the FMI 2.0 standard requires of the host (see `bearing::fmi2::api`).
-        #[no_mangle]
+        $(#[$symbol])?
+        #[allow(non_snake_case)] // the FMI names, also when not exported
         pub unsafe extern "C" fn fmi2SetDebugLogging(
             c: $crate::fmi2::types::fmi2Component,
             logging_on: $crate::fmi2::types::fmi2Boolean,
@@ -37,7 +50,8 @@ macro_rules! fmi2_export {
         ///
         /// # Safety
         /// As the FMI 2.0 standard requires of the host (see `bearing::fmi2::api`).
-        #[no_mangle]
+        $(#[$symbol])?
+        #[allow(non_snake_case)] // the FMI names, also when not exported
         pub unsafe extern "C" fn fmi2Instantiate(
             instance_name: $crate::fmi2::types::fmi2String,
             fmu_type: ::std::ffi::c_int,
@@ -64,7 +78,8 @@ macro_rules! fmi2_export {
         ///
         /// # Safety
         /// As the FMI 2.0 standard requires of the host (see `bearing::fmi2::api`).
-        #[no_mangle]
+        $(#[$symbol])?
+        #[allow(non_snake_case)] // the FMI names, also when not exported
         pub unsafe extern "C" fn fmi2FreeInstance(c: $crate::fmi2::types::fmi2Component) {
             unsafe { $crate::fmi2::api::free_instance::<$model>(c) }
         }
@@ -73,7 +88,8 @@ macro_rules! fmi2_export {
         ///
         /// # Safety
         /// As the FMI 2.0 standard requires of the host (see `bearing::fmi2::api`).
-        #[no_mangle]
+        $(#[$symbol])?
+        #[allow(non_snake_case)] // the FMI names, also when not exported
         pub unsafe extern "C" fn fmi2SetupExperiment(
             c: $crate::fmi2::types::fmi2Component,
             tolerance_defined: $crate::fmi2::types::fmi2Boolean,
@@ -98,7 +114,8 @@ macro_rules! fmi2_export {
         ///
         /// # Safety
         /// As the FMI 2.0 standard requires of the host (see `bearing::fmi2::api`).
-        #[no_mangle]
+        $(#[$symbol])?
+        #[allow(non_snake_case)] // the FMI names, also when not exported
         pub unsafe extern "C" fn fmi2EnterInitializationMode(
             c: $crate::fmi2::types::fmi2Component,
         ) -> $crate::fmi2::types::fmi2Status {
@@ -109,7 +126,8 @@ macro_rules! fmi2_export {
         ///
         /// # Safety
         /// As the FMI 2.0 standard requires of the host (see `bearing::fmi2::api`).
-        #[no_mangle]
+        $(#[$symbol])?
+        #[allow(non_snake_case)] // the FMI names, also when not exported
         pub unsafe extern "C" fn fmi2ExitInitializationMode(
             c: $crate::fmi2::types::fmi2Component,
         ) -> $crate::fmi2::types::fmi2Status {
@@ -120,7 +138,8 @@ macro_rules! fmi2_export {
         ///
         /// # Safety
         /// As the FMI 2.0 standard requires of the host (see `bearing::fmi2::api`).
-        #[no_mangle]
+        $(#[$symbol])?
+        #[allow(non_snake_case)] // the FMI names, also when not exported
         pub unsafe extern "C" fn fmi2Terminate(
             c: $crate::fmi2::types::fmi2Component,
         ) -> $crate::fmi2::types::fmi2Status {
@@ -131,27 +150,29 @@ macro_rules! fmi2_export {
         ///
         /// # Safety
         /// As the FMI 2.0 standard requires of the host (see `bearing::fmi2::api`).
-        #[no_mangle]
+        $(#[$symbol])?
+        #[allow(non_snake_case)] // the FMI names, also when not exported
         pub unsafe extern "C" fn fmi2Reset(
             c: $crate::fmi2::types::fmi2Component,
         ) -> $crate::fmi2::types::fmi2Status {
             unsafe { $crate::fmi2::api::reset::<$model>(c) }
         }
 
-        $crate::fmi2_export!(@get $model, fmi2GetReal, get_real, f64);
-        $crate::fmi2_export!(@get $model, fmi2GetInteger, get_integer, $crate::fmi2::types::fmi2Integer);
-        $crate::fmi2_export!(@get $model, fmi2GetBoolean, get_boolean, $crate::fmi2::types::fmi2Boolean);
-        $crate::fmi2_export!(@get $model, fmi2GetString, get_string, $crate::fmi2::types::fmi2String);
-        $crate::fmi2_export!(@set $model, fmi2SetReal, set_real, f64);
-        $crate::fmi2_export!(@set $model, fmi2SetInteger, set_integer, $crate::fmi2::types::fmi2Integer);
-        $crate::fmi2_export!(@set $model, fmi2SetBoolean, set_boolean, $crate::fmi2::types::fmi2Boolean);
-        $crate::fmi2_export!(@set $model, fmi2SetString, set_string, $crate::fmi2::types::fmi2String);
+        $crate::fmi2_export!(@get [$($symbol)?] $model, fmi2GetReal, get_real, f64);
+        $crate::fmi2_export!(@get [$($symbol)?] $model, fmi2GetInteger, get_integer, $crate::fmi2::types::fmi2Integer);
+        $crate::fmi2_export!(@get [$($symbol)?] $model, fmi2GetBoolean, get_boolean, $crate::fmi2::types::fmi2Boolean);
+        $crate::fmi2_export!(@get [$($symbol)?] $model, fmi2GetString, get_string, $crate::fmi2::types::fmi2String);
+        $crate::fmi2_export!(@set [$($symbol)?] $model, fmi2SetReal, set_real, f64);
+        $crate::fmi2_export!(@set [$($symbol)?] $model, fmi2SetInteger, set_integer, $crate::fmi2::types::fmi2Integer);
+        $crate::fmi2_export!(@set [$($symbol)?] $model, fmi2SetBoolean, set_boolean, $crate::fmi2::types::fmi2Boolean);
+        $crate::fmi2_export!(@set [$($symbol)?] $model, fmi2SetString, set_string, $crate::fmi2::types::fmi2String);
 
         /// fmi2GetFMUstate.
         ///
         /// # Safety
         /// As the FMI 2.0 standard requires of the host (see `bearing::fmi2::api`).
-        #[no_mangle]
+        $(#[$symbol])?
+        #[allow(non_snake_case)] // the FMI names, also when not exported
         pub unsafe extern "C" fn fmi2GetFMUstate(
             c: $crate::fmi2::types::fmi2Component,
             state: *mut $crate::fmi2::types::fmi2FMUstate,
@@ -163,7 +184,8 @@ macro_rules! fmi2_export {
         ///
         /// # Safety
         /// As the FMI 2.0 standard requires of the host (see `bearing::fmi2::api`).
-        #[no_mangle]
+        $(#[$symbol])?
+        #[allow(non_snake_case)] // the FMI names, also when not exported
         pub unsafe extern "C" fn fmi2SetFMUstate(
             c: $crate::fmi2::types::fmi2Component,
             state: $crate::fmi2::types::fmi2FMUstate,
@@ -175,7 +197,8 @@ macro_rules! fmi2_export {
         ///
         /// # Safety
         /// As the FMI 2.0 standard requires of the host (see `bearing::fmi2::api`).
-        #[no_mangle]
+        $(#[$symbol])?
+        #[allow(non_snake_case)] // the FMI names, also when not exported
         pub unsafe extern "C" fn fmi2FreeFMUstate(
             c: $crate::fmi2::types::fmi2Component,
             state: *mut $crate::fmi2::types::fmi2FMUstate,
@@ -187,7 +210,8 @@ macro_rules! fmi2_export {
         ///
         /// # Safety
         /// As the FMI 2.0 standard requires of the host (see `bearing::fmi2::api`).
-        #[no_mangle]
+        $(#[$symbol])?
+        #[allow(non_snake_case)] // the FMI names, also when not exported
         pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
             c: $crate::fmi2::types::fmi2Component,
             state: $crate::fmi2::types::fmi2FMUstate,
@@ -200,7 +224,8 @@ macro_rules! fmi2_export {
         ///
         /// # Safety
         /// As the FMI 2.0 standard requires of the host (see `bearing::fmi2::api`).
-        #[no_mangle]
+        $(#[$symbol])?
+        #[allow(non_snake_case)] // the FMI names, also when not exported
         pub unsafe extern "C" fn fmi2SerializeFMUstate(
             c: $crate::fmi2::types::fmi2Component,
             state: $crate::fmi2::types::fmi2FMUstate,
@@ -214,7 +239,8 @@ macro_rules! fmi2_export {
         ///
         /// # Safety
         /// As the FMI 2.0 standard requires of the host (see `bearing::fmi2::api`).
-        #[no_mangle]
+        $(#[$symbol])?
+        #[allow(non_snake_case)] // the FMI names, also when not exported
         pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
             c: $crate::fmi2::types::fmi2Component,
             serialized_state: *const $crate::fmi2::types::fmi2Byte,
@@ -228,7 +254,8 @@ macro_rules! fmi2_export {
         ///
         /// # Safety
         /// As the FMI 2.0 standard requires of the host (see `bearing::fmi2::api`).
-        #[no_mangle]
+        $(#[$symbol])?
+        #[allow(non_snake_case)] // the FMI names, also when not exported
         pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
             c: $crate::fmi2::types::fmi2Component,
             _v_unknown_ref: *const $crate::fmi2::types::fmi2ValueReference,
@@ -245,7 +272,8 @@ macro_rules! fmi2_export {
         ///
         /// # Safety
         /// As the FMI 2.0 standard requires of the host (see `bearing::fmi2::api`).
-        #[no_mangle]
+        $(#[$symbol])?
+        #[allow(non_snake_case)] // the FMI names, also when not exported
         pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
             c: $crate::fmi2::types::fmi2Component,
             _vr: *const $crate::fmi2::types::fmi2ValueReference,
@@ -260,7 +288,8 @@ macro_rules! fmi2_export {
         ///
         /// # Safety
         /// As the FMI 2.0 standard requires of the host (see `bearing::fmi2::api`).
-        #[no_mangle]
+        $(#[$symbol])?
+        #[allow(non_snake_case)] // the FMI names, also when not exported
         pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
             c: $crate::fmi2::types::fmi2Component,
             _vr: *const $crate::fmi2::types::fmi2ValueReference,
@@ -275,7 +304,8 @@ macro_rules! fmi2_export {
         ///
         /// # Safety
         /// As the FMI 2.0 standard requires of the host (see `bearing::fmi2::api`).
-        #[no_mangle]
+        $(#[$symbol])?
+        #[allow(non_snake_case)] // the FMI names, also when not exported
         pub unsafe extern "C" fn fmi2DoStep(
             c: $crate::fmi2::types::fmi2Component,
             current_communication_point: f64,
@@ -296,26 +326,28 @@ macro_rules! fmi2_export {
         ///
         /// # Safety
         /// As the FMI 2.0 standard requires of the host (see `bearing::fmi2::api`).
-        #[no_mangle]
+        $(#[$symbol])?
+        #[allow(non_snake_case)] // the FMI names, also when not exported
         pub unsafe extern "C" fn fmi2CancelStep(
             c: $crate::fmi2::types::fmi2Component,
         ) -> $crate::fmi2::types::fmi2Status {
             unsafe { $crate::fmi2::api::cancel_step::<$model>(c) }
         }
 
-        $crate::fmi2_export!(@status $model, fmi2GetStatus, get_status, $crate::fmi2::types::fmi2Status);
-        $crate::fmi2_export!(@status $model, fmi2GetRealStatus, get_real_status, f64);
-        $crate::fmi2_export!(@status $model, fmi2GetIntegerStatus, get_integer_status, $crate::fmi2::types::fmi2Integer);
-        $crate::fmi2_export!(@status $model, fmi2GetBooleanStatus, get_boolean_status, $crate::fmi2::types::fmi2Boolean);
-        $crate::fmi2_export!(@status $model, fmi2GetStringStatus, get_string_status, $crate::fmi2::types::fmi2String);
+        $crate::fmi2_export!(@status [$($symbol)?] $model, fmi2GetStatus, get_status, $crate::fmi2::types::fmi2Status);
+        $crate::fmi2_export!(@status [$($symbol)?] $model, fmi2GetRealStatus, get_real_status, f64);
+        $crate::fmi2_export!(@status [$($symbol)?] $model, fmi2GetIntegerStatus, get_integer_status, $crate::fmi2::types::fmi2Integer);
+        $crate::fmi2_export!(@status [$($symbol)?] $model, fmi2GetBooleanStatus, get_boolean_status, $crate::fmi2::types::fmi2Boolean);
+        $crate::fmi2_export!(@status [$($symbol)?] $model, fmi2GetStringStatus, get_string_status, $crate::fmi2::types::fmi2String);
     };
 
-    (@get $model:ty, $name:ident, $api:ident, $t:ty) => {
+    (@get [$($symbol:ident)?] $model:ty, $name:ident, $api:ident, $t:ty) => {
         #[doc = concat!(stringify!($name), ".")]
         ///
         /// # Safety
         /// As the FMI 2.0 standard requires of the host (see `bearing::fmi2::api`).
-        #[no_mangle]
+        $(#[$symbol])?
+        #[allow(non_snake_case)] // the FMI names, also when not exported
         pub unsafe extern "C" fn $name(
             c: $crate::fmi2::types::fmi2Component,
             vr: *const $crate::fmi2::types::fmi2ValueReference,
@@ -326,12 +358,13 @@ macro_rules! fmi2_export {
         }
     };
 
-    (@set $model:ty, $name:ident, $api:ident, $t:ty) => {
+    (@set [$($symbol:ident)?] $model:ty, $name:ident, $api:ident, $t:ty) => {
         #[doc = concat!(stringify!($name), ".")]
         ///
         /// # Safety
         /// As the FMI 2.0 standard requires of the host (see `bearing::fmi2::api`).
-        #[no_mangle]
+        $(#[$symbol])?
+        #[allow(non_snake_case)] // the FMI names, also when not exported
         pub unsafe extern "C" fn $name(
             c: $crate::fmi2::types::fmi2Component,
             vr: *const $crate::fmi2::types::fmi2ValueReference,
@@ -342,12 +375,13 @@ macro_rules! fmi2_export {
         }
     };
 
-    (@status $model:ty, $name:ident, $api:ident, $t:ty) => {
+    (@status [$($symbol:ident)?] $model:ty, $name:ident, $api:ident, $t:ty) => {
         #[doc = concat!(stringify!($name), ".")]
         ///
         /// # Safety
         /// As the FMI 2.0 standard requires of the host (see `bearing::fmi2::api`).
-        #[no_mangle]
+        $(#[$symbol])?
+        #[allow(non_snake_case)] // the FMI names, also when not exported
         pub unsafe extern "C" fn $name(
             c: $crate::fmi2::types::fmi2Component,
             s: ::std::ffi::c_int,
