@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The tests: every cargo test of the workspace, the panic-guard tests with the test-only
-# `panic-test` feature, then the fmpy tests of target/fmu/bearing.fmu (tests/python) in the
+# `panic-test` feature, then the fmpy tests of target/fmu/bearing.fmu and of the bearing-rotor
+# system target/fmu/bearing_rotor.ssp (tests/python) in the
 # project-local .venv. Needs only the Rust toolchain and python3.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -17,8 +18,8 @@ cargo build --lib --features panic-test
 mkdir -p target/panic-test
 cp target/debug/libbearing.so target/panic-test/bearing.so
 
-echo "== building target/fmu/bearing.fmu (release)" >&2
-cargo run -q -p bearing-packaging
+echo "== building target/fmu/bearing.fmu, rotor.fmu and bearing_rotor.ssp (release)" >&2
+cargo run -q -p bearing-packaging -- system
 
 echo "== fmpy tests (tests/python)" >&2
 BEARING_PANIC_TEST_LIB="$PWD/target/panic-test/bearing.so" .venv/bin/python -m pytest tests/python -q "$@"
