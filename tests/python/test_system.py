@@ -294,3 +294,30 @@ def test_an_input_with_two_sources_is_refused(ssp_path, tmp_path):
         "    </ssd:Connections>"))
     with pytest.raises(WiringError, match=r"bearing\.load_x has two sources: rotor\.journal_force_x and rotor\.journal_force_y"):
         system_runner.load_system(edited)
+
+
+# --- the same system as one container FMU --------------------------------------------------------
+
+
+def test_container_fmu_of_the_system_runs_and_agrees_with_the_runner(system, tmp_path):
+    from container_fmu import build_container_fmu
+
+    outputs = ["bearing.x", "bearing.y", "rotor.journal_force_x", "rotor.disk_ax"]
+    results = {}
+    for rate in (12000, 96000):
+        path = build_container_fmu(system, 1.0 / rate, str(tmp_path / f"container_{rate}.fmu"), outputs)
+        assert validate_fmu(path) == []
+        results[rate] = simulate_fmu(path, stop_time=0.2, output_interval=1 / FS)
+    fine = results[96000]
+    runner = system_runner.simulate(system, 1 / 96000, stop_time=0.2, record=outputs)[::8]
+    assert np.allclose(fine["time"], runner["time"], rtol=0, atol=1e-9)
+    # Same start (the container propagates at initialization), close to the runner after 0.2 s.
+    assert fine["bearing_x"][0] == runner["bearing.x"][0]
+    for name in outputs:
+        d = relative_difference(fine[name.replace(".", "_")], runner[name])
+        print(f"\ncontainer (1/96,000 s) vs runner (1/96,000 s), {name}: {d:.2e}")
+        # As far apart as the runner's own 48 and 96 kHz runs: the schemes differ by one step of delay.
+        assert d < {"bearing.x": 0.01, "rotor.journal_force_x": 0.01, "rotor.disk_ax": 0.15, "bearing.y": 0.3}[name]
+    # At the 12 kHz internal step the container's extra step of feedthrough delay makes the
+    # coupling unstable: the journal leaves the bearing (|x| >> 0.1 mm), which the runner does not.
+    assert np.max(np.abs(results[12000]["bearing_x"])) > 1e-4
