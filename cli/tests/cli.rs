@@ -256,6 +256,22 @@ fn cwru_inner_race_file_105_gives_161_7_hz_and_inner_race() {
         assert_eq!(sig3(measured), sig3(value), "{key}: {measured} vs {value}");
     }
     assert_png(&dir.join("cwru.png"));
+
+    // the rule is not fitted to the drive-end channel: the fan-end accelerometer agrees
+    let fan_end = dir.join("fe");
+    ok(&[
+        "cwru",
+        s(&data("105_IR007_0hp_DE12k.mat")),
+        "--channel",
+        "FE",
+        "--out",
+        s(&fan_end),
+        "--simulated-duration",
+        "0.1",
+    ]);
+    let report = read_json(&fan_end.join("report.json"));
+    assert_eq!(report["variable"], "X105_FE_time");
+    assert_eq!(report["diagnosis"], "inner race");
 }
 
 #[test]
