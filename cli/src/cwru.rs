@@ -29,7 +29,7 @@ use crate::error::CliError;
 use crate::mat::{read_cwru, Channel};
 use crate::plot::{draw_figure, min_max_decimated, Marker, Panel, Series};
 use crate::run::RunSpec;
-use crate::simulate::inner_race_markers;
+use crate::simulate::{inner_race_markers, write_spectrum_csv};
 
 /// Standard gravity \[m/s²\]: CWRU records are in g.
 pub const STANDARD_GRAVITY: f64 = 9.80665;
@@ -202,7 +202,8 @@ fn statistics_json(s: &Statistics) -> serde_json::Value {
     })
 }
 
-/// Runs the whole comparison; writes DIR/report.json and DIR/cwru.png; returns the report.
+/// Runs the whole comparison; writes DIR/report.json, DIR/cwru.png and the envelope spectra
+/// DIR/envelope_measured.csv, DIR/envelope_simulated.csv (g); returns the report.
 pub fn cwru(job: &CwruJob) -> Result<serde_json::Value, CliError> {
     if !(job.sample_rate.is_finite() && job.sample_rate > 0.0) {
         return Err(CliError::Usage(format!(
@@ -311,6 +312,14 @@ pub fn cwru(job: &CwruJob) -> Result<serde_json::Value, CliError> {
                      or structural resonance, so dimensional values are not expected to match",
         },
     });
+    write_spectrum_csv(
+        &job.out.join("envelope_measured.csv"),
+        &[("envelope_amplitude_g", &envelope)],
+    )?;
+    write_spectrum_csv(
+        &job.out.join("envelope_simulated.csv"),
+        &[("envelope_amplitude_g", &simulated_envelope)],
+    )?;
     let report_path = job.out.join("report.json");
     std::fs::write(
         &report_path,

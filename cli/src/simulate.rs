@@ -67,6 +67,28 @@ pub fn write_signal_csv(path: &Path, recording: &Recording) -> Result<(), CliErr
     out.flush().map_err(io)
 }
 
+/// Writes spectra sharing one frequency grid as CSV: `frequency_hz` then one column per spectrum.
+pub fn write_spectrum_csv(path: &Path, columns: &[(&str, &Spectrum)]) -> Result<(), CliError> {
+    let io = |e| CliError::io(path, e);
+    let mut out = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
+    let names: Vec<&str> = columns.iter().map(|c| c.0).collect();
+    writeln!(out, "frequency_hz,{}", names.join(",")).map_err(io)?;
+    let Some((_, first)) = columns.first() else {
+        return out.flush().map_err(io);
+    };
+    debug_assert!(columns
+        .iter()
+        .all(|(_, s)| s.amplitudes.len() == first.amplitudes.len()));
+    for k in 0..first.amplitudes.len() {
+        write!(out, "{:e}", first.frequency(k)).map_err(io)?;
+        for (_, s) in columns {
+            write!(out, ",{:e}", s.amplitudes[k]).map_err(io)?;
+        }
+        writeln!(out).map_err(io)?;
+    }
+    out.flush().map_err(io)
+}
+
 /// Markers of the paper's Fig. 8: f_r, BPFI and its harmonics, and ±f_r sidebands around each.
 pub fn inner_race_markers(f: &CharacteristicFrequencies, harmonics: usize) -> Vec<Marker> {
     let (bpfi, fr) = (f.bpfi.abs(), f.shaft.abs());
@@ -174,7 +196,8 @@ pub fn record_panels(
     ]
 }
 
-/// Runs `spec` and writes DIR/signal.csv, DIR/statistics.json and DIR/signal.png.
+/// Runs `spec` and writes DIR/signal.csv, DIR/spectrum.csv (amplitude and envelope spectra of
+/// ẍ, m/s²), DIR/statistics.json and DIR/signal.png.
 pub fn simulate(spec: &RunSpec, out: &Path) -> Result<serde_json::Value, CliError> {
     std::fs::create_dir_all(out).map_err(|e| CliError::io(out, e))?;
     let recording = spec.record()?;
@@ -187,6 +210,10 @@ pub fn simulate(spec: &RunSpec, out: &Path) -> Result<serde_json::Value, CliErro
     let envelope_line = envelope.line_near(bpfi, 0.03 * bpfi + 2.0 * envelope.frequency_step);
 
     write_signal_csv(&out.join("signal.csv"), &recording)?;
+    write_spectrum_csv(
+        &out.join("spectrum.csv"),
+        &[("amplitude", &spectrum), ("envelope_amplitude", &envelope)],
+    )?;
     let report = statistics_json(spec, &statistics, &frequencies, envelope_line);
     let json_path = out.join("statistics.json");
     std::fs::write(

@@ -143,6 +143,16 @@ fn simulate_writes_every_output_column_and_the_statistics_keys() {
     let ratio = stats["peak"].as_f64().unwrap() / stats["rms"].as_f64().unwrap();
     assert!((crest - ratio).abs() < 1e-9 * crest);
     assert_png(&dir.join("signal.png"));
+    let spectrum = std::fs::read_to_string(dir.join("spectrum.csv")).unwrap();
+    assert_eq!(
+        spectrum.lines().next().unwrap(),
+        "frequency_hz,amplitude,envelope_amplitude"
+    );
+    assert_eq!(
+        spectrum.lines().count(),
+        1 + 301,
+        "N/2 + 1 bins for N = 600"
+    );
 }
 
 #[test]
@@ -256,6 +266,13 @@ fn cwru_inner_race_file_105_gives_161_7_hz_and_inner_race() {
         assert_eq!(sig3(measured), sig3(value), "{key}: {measured} vs {value}");
     }
     assert_png(&dir.join("cwru.png"));
+    for name in ["envelope_measured.csv", "envelope_simulated.csv"] {
+        let text = std::fs::read_to_string(dir.join(name)).unwrap();
+        assert_eq!(
+            text.lines().next(),
+            Some("frequency_hz,envelope_amplitude_g")
+        );
+    }
 
     // the rule is not fitted to the drive-end channel: the fan-end accelerometer agrees
     let fan_end = dir.join("fe");
