@@ -301,7 +301,12 @@ impl BearingFmu {
     }
 }
 
-// The C functions of bearing.so. A crate that links this one to export a model of its own turns
-// the default feature `fmu-exports` off, so that only its own fmi2* symbols exist.
-#[cfg(feature = "fmu-exports")]
+// The C functions of bearing.so. With `without-fmi2-exports` (set by rotor/, which links this
+// crate into rotor.so) the same functions exist for Rust callers but are not C symbols, so that
+// only the other library's fmi2* symbols exist. Opt-out, not a default feature turned off: cargo
+// unifies features in `cargo build --workspace`, and a turned-off default would come back on and
+// give duplicate fmi2* symbols in rotor.so.
+#[cfg(not(feature = "without-fmi2-exports"))]
 crate::fmi2_export!(BearingFmu);
+#[cfg(feature = "without-fmi2-exports")]
+crate::fmi2_export!(unexported BearingFmu);
