@@ -59,6 +59,8 @@ pub struct Claim {
     pub satisfied: usize,
     /// Curves tested.
     pub tested: usize,
+    /// What was counted: "curves" (one per curve and statistic) or "widths".
+    pub counted: &'static str,
     /// The deciding numbers, one line per statistic.
     pub details: Vec<String>,
 }
@@ -195,6 +197,7 @@ fn tally(
         description,
         satisfied: 0,
         tested: 0,
+        counted: "curves",
         details: Vec::new(),
     };
     for &s in stats {
@@ -281,6 +284,7 @@ fn conclusion_1(fig9: &[SweepRow]) -> Conclusion {
         ),
         satisfied: 0,
         tested: 0,
+        counted: "widths",
         details: Vec::new(),
     };
     for s in DIMENSIONAL {
@@ -356,7 +360,8 @@ fn conclusion_2(fig9: &[SweepRow]) -> Conclusion {
             ))
         },
     );
-    // larger at low speed: rank correlation with speed at each width W > 0
+    // larger at low speed: rank correlation with speed at each width W > 0 (Fig. 10's grouping,
+    // one curve per width over speed, applied to Fig. 9's rows)
     let by_width = curves(Figure::Fig10, fig9);
     let low_speed = tally(
         format!(
@@ -508,20 +513,19 @@ fn conclusion_4(fig10: &[SweepRow]) -> Conclusion {
 
 /// Conclusion 5 (Fig. 11): a larger load lowers the dimensionless statistics.
 fn conclusion_5(fig11: &[SweepRow]) -> Conclusion {
-    let by_width: BTreeMap<i64, (f64, Curve)> = curves(Figure::Fig10, fig11)
-        .into_iter()
-        .filter(|(_, (w, _))| *w > 0.0)
-        .map(|(k, (w, _))| {
-            // Fig. 11's curves over load at a fixed width
-            let mut curve: Curve = fig11
-                .iter()
-                .filter(|r| (r.point.width_mm - w).abs() < 1e-9)
-                .map(|r| (r.point.load_n, r.statistics))
-                .collect();
-            curve.sort_by(|a, b| a.0.total_cmp(&b.0));
-            (k, (w, curve))
-        })
-        .collect();
+    // Fig. 11's rows as curves over load, one per width W > 0
+    let mut by_width: BTreeMap<i64, (f64, Curve)> = BTreeMap::new();
+    for row in fig11.iter().filter(|r| r.point.width_mm > 0.0) {
+        let w = row.point.width_mm;
+        by_width
+            .entry((w * 1e4).round() as i64)
+            .or_insert_with(|| (w, Vec::new()))
+            .1
+            .push((row.point.load_n, row.statistics));
+    }
+    for (_, curve) in by_width.values_mut() {
+        curve.sort_by(|a, b| a.0.total_cmp(&b.0));
+    }
     let lower = tally(
         format!(
             "with a defect, each dimensionless statistic falls as the load rises (Spearman \
@@ -604,10 +608,11 @@ pub fn render_markdown(conclusions: &[Conclusion], provenance: &str) -> String {
         for claim in &c.claims {
             let _ = writeln!(
                 md,
-                "- Claim: {}. Satisfied by {}/{} curves ({:.0} %): **{}**.",
+                "- Claim: {}. Satisfied by {}/{} {} ({:.0} %): **{}**.",
                 claim.description,
                 claim.satisfied,
                 claim.tested,
+                claim.counted,
                 claim.fraction() * 100.0,
                 match claim.verdict() {
                     Verdict::Agrees => "holds",

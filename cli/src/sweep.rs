@@ -302,7 +302,7 @@ pub struct SweepJob {
     pub out: PathBuf,
     /// Fixed model setup.
     pub setup: ModelSetup,
-    /// Settle \[s\], duration \[s\], sample rate \[Hz\].
+    /// Settling time before each record \[s\].
     pub settle: f64,
     /// Record length \[s\].
     pub duration: f64,
