@@ -15,32 +15,13 @@ use bearing::model::{
 #[path = "../tests/common/mod.rs"]
 mod common;
 
-use bearing::fmi2::bearing::variables::{vr, GUID};
+use bearing::fmi2::bearing::variables::GUID;
 use bearing::fmi2::bearing::{fmi2DoStep, fmi2GetReal, BearingFmu};
 use bearing::fmi2::types::{fmi2Status, fmi2True};
 
 const REPEATS: usize = 7;
 
-/// The Real outputs read after every step.
-const OUTPUTS: [u32; 17] = [
-    vr::X,
-    vr::Y,
-    vr::VX,
-    vr::VY,
-    vr::AX,
-    vr::AY,
-    vr::CONTACT_FORCE_X,
-    vr::CONTACT_FORCE_Y,
-    vr::CONTACT_FORCE,
-    vr::MAX_BALL_LOAD,
-    vr::DEFECT_EXCITATION,
-    vr::SHAFT_ANGLE,
-    vr::CAGE_ANGLE,
-    vr::BPFI,
-    vr::BPFO,
-    vr::FTF,
-    vr::BSF,
-];
+use bearing::fmi2::bearing::REAL_OUTPUTS as OUTPUTS;
 
 /// Best thread CPU time \[s\] of 12,000 fmi2DoStep of 1/12,000 s, each followed by fmi2GetReal of
 /// the 17 Real outputs, through the exported C functions in-process (defaults: case 1).

@@ -53,25 +53,7 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-const OUTPUTS: [u32; 17] = [
-    vr::X,
-    vr::Y,
-    vr::VX,
-    vr::VY,
-    vr::AX,
-    vr::AY,
-    vr::CONTACT_FORCE_X,
-    vr::CONTACT_FORCE_Y,
-    vr::CONTACT_FORCE,
-    vr::MAX_BALL_LOAD,
-    vr::DEFECT_EXCITATION,
-    vr::SHAFT_ANGLE,
-    vr::CAGE_ANGLE,
-    vr::BPFI,
-    vr::BPFO,
-    vr::FTF,
-    vr::BSF,
-];
+use bearing::fmi2::bearing::REAL_OUTPUTS as OUTPUTS;
 
 #[test]
 fn steady_state_steps_do_not_allocate_and_an_instance_is_small() {

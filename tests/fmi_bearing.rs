@@ -17,25 +17,7 @@ type F = Fmu<BearingFmu>;
 
 const DT: f64 = 1.0 / 12000.0;
 
-const OUTPUTS: [u32; 17] = [
-    vr::X,
-    vr::Y,
-    vr::VX,
-    vr::VY,
-    vr::AX,
-    vr::AY,
-    vr::CONTACT_FORCE_X,
-    vr::CONTACT_FORCE_Y,
-    vr::CONTACT_FORCE,
-    vr::MAX_BALL_LOAD,
-    vr::DEFECT_EXCITATION,
-    vr::SHAFT_ANGLE,
-    vr::CAGE_ANGLE,
-    vr::BPFI,
-    vr::BPFO,
-    vr::FTF,
-    vr::BSF,
-];
+use bearing::fmi2::bearing::REAL_OUTPUTS as OUTPUTS;
 
 fn core_outputs(o: &Outputs) -> [f64; 17] {
     [

@@ -24,6 +24,28 @@ pub mod variables {
 
 use variables::vr;
 
+/// The value references of the 17 Real outputs, in MODEL.md order (`loaded_balls` is the one
+/// Integer output): what a host reads after every step.
+pub const REAL_OUTPUTS: [fmi2ValueReference; 17] = [
+    vr::X,
+    vr::Y,
+    vr::VX,
+    vr::VY,
+    vr::AX,
+    vr::AY,
+    vr::CONTACT_FORCE_X,
+    vr::CONTACT_FORCE_Y,
+    vr::CONTACT_FORCE,
+    vr::MAX_BALL_LOAD,
+    vr::DEFECT_EXCITATION,
+    vr::SHAFT_ANGLE,
+    vr::CAGE_ANGLE,
+    vr::BPFI,
+    vr::BPFO,
+    vr::FTF,
+    vr::BSF,
+];
+
 /// The bearing FMU's model: the values set so far and, once initialized, the simulation.
 #[derive(Clone, Debug)]
 pub struct BearingFmu {

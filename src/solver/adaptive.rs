@@ -407,62 +407,52 @@ mod tests {
         assert!(s1.rhs_evaluations <= 6 * attempts + 3, "{s1:?}");
     }
 
-    #[test]
-    fn fixed_step_error_shows_fifth_order() {
-        // A tolerance nothing can violate and a step cap make the method run at fixed steps.
+    /// Error at t = 1 of a damped oscillator integrated with `steps` fixed steps: a tolerance
+    /// nothing can violate and a step cap make the method run at fixed steps. Also checks the
+    /// evaluation count: `evaluations_per_step` per step plus the first derivative.
+    fn fixed_step_error<T: Tableau>(steps: u32, evaluations_per_step: u64) -> f64 {
         let osc = LinearOscillator {
             omega: 2.0 * std::f64::consts::PI,
             zeta: 0.1,
         };
-        let error = |steps: u32| {
-            let h = 1.0 / f64::from(steps);
-            let mut dp = DormandPrince::<1>::new(AdaptiveSettings {
-                rtol: 0.0,
-                atol_position: 1e10,
-                atol_velocity: 1e10,
-                max_step: h,
-            });
-            dp.memory.next_step = h;
-            let mut y = MotionState { q: [1.0], v: [0.0] };
-            let mut budget = u64::MAX;
-            for k in 0..steps {
-                let (a, b) = (f64::from(k) * h, f64::from(k + 1) * h);
-                dp.integrate(&osc, a, b, &mut y, &mut budget).unwrap();
-            }
-            assert_eq!(dp.stats.steps, u64::from(steps));
-            (y.q[0] - osc.exact(1.0).0).abs()
-        };
-        let (e1, e2) = (error(20), error(40));
+        let h = 1.0 / f64::from(steps);
+        let mut dp = Adaptive::<1, T>::new(AdaptiveSettings {
+            rtol: 0.0,
+            atol_position: 1e10,
+            atol_velocity: 1e10,
+            max_step: h,
+        });
+        dp.memory.next_step = h;
+        let mut y = MotionState { q: [1.0], v: [0.0] };
+        let mut budget = u64::MAX;
+        for k in 0..steps {
+            let (a, b) = (f64::from(k) * h, f64::from(k + 1) * h);
+            dp.integrate(&osc, a, b, &mut y, &mut budget).unwrap();
+        }
+        assert_eq!(dp.stats.steps, u64::from(steps));
+        assert_eq!(
+            dp.stats.rhs_evaluations,
+            evaluations_per_step * u64::from(steps) + 1
+        );
+        (y.q[0] - osc.exact(1.0).0).abs()
+    }
+
+    #[test]
+    fn fixed_step_error_shows_fifth_order() {
+        let (e1, e2) = (
+            fixed_step_error::<Dopri5>(20, 6),
+            fixed_step_error::<Dopri5>(40, 6),
+        );
         let order = (e1 / e2).log2();
         assert!((4.7..5.3).contains(&order), "order {order}: {e1:e}, {e2:e}");
     }
 
     #[test]
     fn dop853_fixed_step_error_shows_eighth_order() {
-        let osc = LinearOscillator {
-            omega: 2.0 * std::f64::consts::PI,
-            zeta: 0.1,
-        };
-        let error = |steps: u32| {
-            let h = 1.0 / f64::from(steps);
-            let mut dp = DormandPrince853::<1>::new(AdaptiveSettings {
-                rtol: 0.0,
-                atol_position: 1e10,
-                atol_velocity: 1e10,
-                max_step: h,
-            });
-            dp.memory.next_step = h;
-            let mut y = MotionState { q: [1.0], v: [0.0] };
-            let mut budget = u64::MAX;
-            for k in 0..steps {
-                let (a, b) = (f64::from(k) * h, f64::from(k + 1) * h);
-                dp.integrate(&osc, a, b, &mut y, &mut budget).unwrap();
-            }
-            assert_eq!(dp.stats.steps, u64::from(steps));
-            assert_eq!(dp.stats.rhs_evaluations, 12 * u64::from(steps) + 1);
-            (y.q[0] - osc.exact(1.0).0).abs()
-        };
-        let (e1, e2) = (error(8), error(16));
+        let (e1, e2) = (
+            fixed_step_error::<Dop853>(8, 12),
+            fixed_step_error::<Dop853>(16, 12),
+        );
         let order = (e1 / e2).log2();
         assert!((7.5..8.7).contains(&order), "order {order}: {e1:e}, {e2:e}");
     }
