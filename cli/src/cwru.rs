@@ -189,6 +189,22 @@ pub fn width_from_file_name(path: &Path) -> Option<f64> {
         .map(|mils| (mils * 254.0).round() / 10_000.0) // 1 mil = 0.0254 mm, to 0.1 µm
 }
 
+/// A warning when the file name states a rate (CWRU names end in `12k` or `48k`, e.g.
+/// `097_normal_0hp_48k.mat`) other than the `--sample-rate` given: every frequency would be off.
+pub fn sample_rate_warning(path: &Path, sample_rate: f64) -> Option<String> {
+    let name = path.file_name()?.to_string_lossy().to_lowercase();
+    let stated = [("48k", 48_000.0), ("12k", 12_000.0)]
+        .into_iter()
+        .find(|(tag, _)| name.contains(tag))?
+        .1;
+    (stated != sample_rate).then(|| {
+        format!(
+            "{} looks sampled at {stated} Hz (its name), but --sample-rate is {sample_rate} Hz",
+            path.display()
+        )
+    })
+}
+
 fn statistics_json(s: &Statistics) -> serde_json::Value {
     json!({
         "rms": s.rms,
@@ -212,6 +228,12 @@ pub fn cwru(job: &CwruJob) -> Result<serde_json::Value, CliError> {
         )));
     }
     let record = read_cwru(&job.file, job.channel)?;
+    let warnings: Vec<String> = sample_rate_warning(&job.file, job.sample_rate)
+        .into_iter()
+        .collect();
+    for w in &warnings {
+        eprintln!("warning: {w}");
+    }
     let rpm = job.rpm.or(record.rpm).ok_or_else(|| CliError::Input {
         path: job.file.clone(),
         problem: "has no `X…RPM` speed variable; give the speed with --rpm".into(),
@@ -282,6 +304,7 @@ pub fn cwru(job: &CwruJob) -> Result<serde_json::Value, CliError> {
         "decimation_factor": factor,
         "samples": record.samples.len(),
         "unit": "g",
+        "warnings": warnings,
         "band_hz": job.band.map(|b| [b.low, b.high]),
         "shaft_hz": f.shaft,
         "bpfi_hz": f.bpfi,
@@ -424,6 +447,20 @@ pub fn cwru(job: &CwruJob) -> Result<serde_json::Value, CliError> {
 mod tests {
     use super::*;
     use bearing::model::params::CWRU_SHAFT_SPEED;
+
+    #[test]
+    fn a_rate_in_the_file_name_that_disagrees_is_warned_about() {
+        let name = Path::new("097_normal_0hp_48k.mat");
+        assert!(sample_rate_warning(name, 12_000.0)
+            .unwrap()
+            .contains("48000"));
+        assert_eq!(sample_rate_warning(name, 48_000.0), None);
+        assert_eq!(
+            sample_rate_warning(Path::new("105_IR007_0hp_DE12k.mat"), 12_000.0),
+            None
+        );
+        assert_eq!(sample_rate_warning(Path::new("x.mat"), 12_000.0), None);
+    }
 
     #[test]
     fn width_is_read_from_cwru_names() {
