@@ -209,7 +209,20 @@ fn run(cli: Cli) -> Result<(), CliError> {
             if threads == Some(0) {
                 return Err(CliError::Usage("--threads 0: must be >= 1".into()));
             }
-            let setup = bearing.resolved()?.to_model()?;
+            let resolved = bearing.resolved()?;
+            for (name, given) in [
+                ("speed_rpm", resolved.speed_rpm.is_some()),
+                ("defect_width_mm", resolved.defect_width_mm.is_some()),
+                ("load_x", resolved.load_x.is_some()),
+            ] {
+                if given {
+                    return Err(CliError::Usage(format!(
+                        "sweep: `{name}` comes from the figure's grid (MODEL.md section 10); \
+                         remove it from the options or the --params file"
+                    )));
+                }
+            }
+            let setup = resolved.to_model()?;
             RunSpec {
                 params: setup.params,
                 inputs: setup.inputs,

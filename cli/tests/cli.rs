@@ -492,4 +492,6 @@ fn sweep_writes_figures_resumes_and_draws_conclusions_from_its_data() {
     a.push(s(&dir));
     let err = fails_with_2(&a);
     assert!(err.contains("--restart"), "{err}");
+    let err = fails_with_2(&["sweep", "--speed-rpm", "3000", "--out", s(&dir)]);
+    assert!(err.contains("speed_rpm") && err.contains("grid"), "{err}");
 }
