@@ -4,8 +4,7 @@
 
 #![allow(dead_code)]
 
-use std::ffi::{c_char, c_void, CStr, CString};
-use std::sync::Mutex;
+use std::ffi::CString;
 
 use bearing::fmi2::api;
 use bearing::fmi2::types::*;
@@ -19,106 +18,11 @@ use serde::{Deserialize, Serialize};
 // ---------------------------------------------------------------------------------------------
 // The host's logger
 
-/// One message the FMU sent.
-#[derive(Clone, Debug)]
-pub struct Entry {
-    pub instance: String,
-    pub status: fmi2Status,
-    pub category: String,
-    /// The printf format the FMU passed: must always be "%s".
-    pub format: String,
-    pub message: String,
-}
+#[path = "../host/mod.rs"]
+mod host;
+#[allow(unused_imports)] // each test binary uses its own subset
+pub use host::{callbacks, Entry, Log};
 
-/// Messages received by one host.
-#[derive(Default)]
-pub struct Log(pub Mutex<Vec<Entry>>);
-
-impl Log {
-    pub fn entries(&self) -> Vec<Entry> {
-        self.0.lock().unwrap().clone()
-    }
-    pub fn clear(&self) {
-        self.0.lock().unwrap().clear();
-    }
-    /// The messages with this status.
-    pub fn with_status(&self, status: fmi2Status) -> Vec<String> {
-        self.entries()
-            .into_iter()
-            .filter(|e| e.status == status)
-            .map(|e| e.message)
-            .collect()
-    }
-    /// The last fmi2Error message (panics if there is none).
-    pub fn last_error(&self) -> String {
-        self.with_status(fmi2Status::fmi2Error)
-            .pop()
-            .expect("an fmi2Error message was logged")
-    }
-}
-
-fn text(p: *const c_char) -> String {
-    if p.is_null() {
-        "<NULL>".into()
-    } else {
-        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-    }
-}
-
-/// The logger, with exactly the arguments this FMU passes: `"%s"` and one string.
-extern "C" fn capture(
-    env: fmi2ComponentEnvironment,
-    instance: fmi2String,
-    status: fmi2Status,
-    category: fmi2String,
-    format: fmi2String,
-    message: fmi2String,
-) {
-    let log = unsafe { &*(env as *const Log) };
-    log.0.lock().unwrap().push(Entry {
-        instance: text(instance),
-        status,
-        category: text(category),
-        format: text(format),
-        message: text(message),
-    });
-}
-
-/// Callbacks that log into `log`.
-///
-/// The logger is variadic in C; Rust cannot define variadic functions, so a function with the six
-/// arguments this FMU always passes is called through the variadic pointer type. On x86-64 and
-/// AArch64 Linux both use the same registers for these arguments.
-pub fn callbacks(log: &Log) -> fmi2CallbackFunctions {
-    type Six = extern "C" fn(
-        fmi2ComponentEnvironment,
-        fmi2String,
-        fmi2Status,
-        fmi2String,
-        fmi2String,
-        fmi2String,
-    );
-    let logger = unsafe {
-        std::mem::transmute::<
-            Six,
-            unsafe extern "C" fn(
-                fmi2ComponentEnvironment,
-                fmi2String,
-                fmi2Status,
-                fmi2String,
-                fmi2String,
-                ...
-            ),
-        >(capture)
-    };
-    fmi2CallbackFunctions {
-        logger: Some(logger),
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: log as *const Log as *mut c_void,
-    }
-}
 
 // ---------------------------------------------------------------------------------------------
 // A fake model: y' = gain * rate * u, exactly integrated
