@@ -444,6 +444,8 @@ pub fn run_sweep(job: &SweepJob) -> Result<SweepOutcome, CliError> {
     let run_all = || -> Vec<Result<(Figure, SweepRow), CliError>> {
         pending
             .par_iter()
+            // one run per task: coarser splits left a core idle at the end (19 s instead of 14 s)
+            .with_max_len(1)
             .map(|&(figure, point)| {
                 let spec = RunSpec {
                     params: job.setup.params,
