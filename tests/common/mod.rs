@@ -23,7 +23,6 @@ mod host;
 #[allow(unused_imports)] // each test binary uses its own subset
 pub use host::{callbacks, Entry, Log};
 
-
 // ---------------------------------------------------------------------------------------------
 // A fake model: y' = gain * rate * u, exactly integrated
 

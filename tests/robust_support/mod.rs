@@ -24,7 +24,6 @@ mod host;
 #[allow(unused_imports)] // each test binary uses its own subset
 pub use host::{callbacks, Entry, Log};
 
-
 // ---------------------------------------------------------------------------------------------
 // Variables
 
