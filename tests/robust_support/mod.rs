@@ -10,7 +10,7 @@ use std::ptr;
 
 pub use bearing::fmi2::bearing as fmu;
 use bearing::fmi2::bearing::variables::{vr, GUID, MODEL_INFO};
-use bearing::fmi2::bearing::BearingFmu;
+use bearing::fmi2::bearing::{BearingFmu, REAL_OUTPUTS};
 use bearing::fmi2::instance::Instance;
 use bearing::fmi2::machine::MachineState;
 pub use bearing::fmi2::types::*;
@@ -57,27 +57,17 @@ pub fn computed() -> Vec<&'static Variable> {
 /// A value reference no variable has.
 pub const UNKNOWN_VR: fmi2ValueReference = 9999;
 
-/// The Real outputs every run compares, in this order.
-pub const OUTPUTS: [fmi2ValueReference; 18] = [
-    vr::X,
-    vr::Y,
-    vr::VX,
-    vr::VY,
-    vr::AX,
-    vr::AY,
-    vr::CONTACT_FORCE_X,
-    vr::CONTACT_FORCE_Y,
-    vr::CONTACT_FORCE,
-    vr::MAX_BALL_LOAD,
-    vr::DEFECT_EXCITATION,
-    vr::SHAFT_ANGLE,
-    vr::CAGE_ANGLE,
-    vr::BPFI,
-    vr::BPFO,
-    vr::FTF,
-    vr::BSF,
-    vr::CONTACT_STIFFNESS,
-];
+/// The Real outputs every run compares, in this order: the FMU's 17 Real outputs and the
+/// calculated contact stiffness.
+pub const OUTPUTS: [fmi2ValueReference; 18] = {
+    let mut all = [vr::CONTACT_STIFFNESS; 18];
+    let mut i = 0;
+    while i < REAL_OUTPUTS.len() {
+        all[i] = REAL_OUTPUTS[i];
+        i += 1;
+    }
+    all
+};
 
 // ---------------------------------------------------------------------------------------------
 // One instance, driven through the exported C functions
