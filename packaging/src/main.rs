@@ -113,66 +113,71 @@ fn parse_args() -> Result<Options, String> {
     Ok(options)
 }
 
+/// What an FMU of one FMI version holds besides the binary and the documentation.
+struct Edition<'a> {
+    /// Its modelDescription.xml.
+    model_description: &'a str,
+    /// The GUID or instantiationToken of that XML, which the binary must contain.
+    token: &'a str,
+    /// The token and its XML in words, e.g. "the GUID {…} of modelDescription.xml".
+    token_name: String,
+    /// The folder under binaries/.
+    platform: &'a str,
+}
+
+impl<'a> Edition<'a> {
+    /// The FMI 2.0 FMU: binaries/<FMI 2.0 platform folder>/.
+    fn fmi2(interface: &'a Interface, platform: &'a str) -> Self {
+        Edition {
+            model_description: &interface.model_description,
+            token_name: format!("the GUID {} of modelDescription.xml", interface.guid),
+            token: &interface.guid,
+            platform,
+        }
+    }
+
+    /// The FMI 3.0 FMU of the same binary: its modelDescription.xml (fmiVersion 3.0), the binary
+    /// under the FMI 3.0 platform tuple, the same documentation.
+    fn fmi3(interface: &'a Interface) -> Result<Self, String> {
+        Ok(Edition {
+            model_description: &interface.model_description_fmi3,
+            token_name: format!(
+                "the instantiationToken {} of the FMI 3.0 modelDescription.xml",
+                interface.instantiation_token
+            ),
+            token: &interface.instantiation_token,
+            platform: fmi3_platform()?,
+        })
+    }
+}
+
 fn package(
     interface: &Interface,
+    edition: &Edition,
     library: &Path,
     fmu: &Path,
-    folder: &str,
     ext: &str,
 ) -> Result<(), String> {
-    let guid = interface.guid.as_str();
     let binary =
         std::fs::read(library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
     // The XML below and the binary must come from the same generator inputs.
-    if !binary.windows(guid.len()).any(|w| w == guid.as_bytes()) {
+    let token = edition.token.as_bytes();
+    if !binary.windows(token.len()).any(|w| w == token) {
         return Err(format!(
-            "{} does not contain the GUID {guid} of modelDescription.xml: stale build?",
-            library.display()
+            "{} does not contain {}: stale build?",
+            library.display(),
+            edition.token_name
         ));
     }
     let entries: [(String, &[u8]); 3] = [
         (
             "modelDescription.xml".into(),
-            interface.model_description.as_bytes(),
-        ),
-        (
-            format!("binaries/{folder}/{}.{ext}", interface.identifier()),
-            &binary,
-        ),
-        (
-            "documentation/index.html".into(),
-            interface.documentation.as_bytes(),
-        ),
-    ];
-    write_zip(fmu, &entries)
-}
-
-/// The FMI 3.0 FMU of the same binary: its modelDescription.xml (fmiVersion 3.0), the binary under
-/// the FMI 3.0 platform tuple, the same documentation.
-fn package_fmi3(
-    interface: &Interface,
-    library: &Path,
-    fmu: &Path,
-    ext: &str,
-) -> Result<(), String> {
-    let token = interface.instantiation_token.as_str();
-    let binary =
-        std::fs::read(library).map_err(|e| format!("cannot read {}: {e}", library.display()))?;
-    if !binary.windows(token.len()).any(|w| w == token.as_bytes()) {
-        return Err(format!(
-            "{} does not contain the instantiationToken {token} of the FMI 3.0 modelDescription.xml: stale build?",
-            library.display()
-        ));
-    }
-    let entries: [(String, &[u8]); 3] = [
-        (
-            "modelDescription.xml".into(),
-            interface.model_description_fmi3.as_bytes(),
+            edition.model_description.as_bytes(),
         ),
         (
             format!(
                 "binaries/{}/{}.{ext}",
-                fmi3_platform()?,
+                edition.platform,
                 interface.identifier()
             ),
             &binary,
@@ -238,11 +243,23 @@ fn build_fmu(
         .join(format!("{prefix}{}.{ext}", spec.crate_name));
     let identifier = interface.identifier().to_string();
     let fmu = out.unwrap_or_else(|| target.join("fmu").join(format!("{identifier}.fmu")));
-    package(&interface, &library, &fmu, folder, ext)?;
+    package(
+        &interface,
+        &Edition::fmi2(&interface, folder),
+        &library,
+        &fmu,
+        ext,
+    )?;
     report(&fmu, &format!("GUID {}", interface.guid));
     if spec.fmi3 {
         let fmu3 = fmi3_path(&fmu);
-        package_fmi3(&interface, &library, &fmu3, ext)?;
+        package(
+            &interface,
+            &Edition::fmi3(&interface)?,
+            &library,
+            &fmu3,
+            ext,
+        )?;
         report(
             &fmu3,
             &format!(
