@@ -4,238 +4,111 @@
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmi3_export_lifecycle {
-    ($model:ty) => {
+    () => {
         /// fmi3GetVersion: "3.0".
         #[no_mangle]
         pub extern "C" fn fmi3GetVersion() -> *const ::std::ffi::c_char {
-            $crate::api::get_version()
+            api::get_version()
         }
 
-        /// fmi3SetDebugLogging.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SetDebugLogging(
-            instance: $crate::types::fmi3Instance,
-            logging_on: $crate::types::fmi3Boolean,
-            n_categories: usize,
-            categories: *const $crate::types::fmi3String,
-        ) -> $crate::types::fmi3Status {
-            unsafe {
-                $crate::api::set_debug_logging::<$model>(
-                    instance,
-                    logging_on,
-                    n_categories,
-                    categories,
-                )
-            }
+        $crate::__fmi3_forward! {
+            /// fmi3SetDebugLogging.
+            fn fmi3SetDebugLogging(
+                instance: fmi3Instance,
+                logging_on: fmi3Boolean,
+                n_categories: usize,
+                categories: *const fmi3String,
+            ) -> fmi3Status => set_debug_logging;
+
+            /// fmi3InstantiateCoSimulation.
+            fn fmi3InstantiateCoSimulation(
+                instance_name: fmi3String,
+                token: fmi3String,
+                resource_path: fmi3String,
+                visible: fmi3Boolean,
+                logging_on: fmi3Boolean,
+                event_mode_used: fmi3Boolean,
+                early_return_allowed: fmi3Boolean,
+                required: *const fmi3ValueReference,
+                n_required: usize,
+                instance_environment: fmi3InstanceEnvironment,
+                log_message: fmi3LogMessageCallback,
+                intermediate_update: fmi3IntermediateUpdateCallback,
+            ) -> fmi3Instance => instantiate_co_simulation;
+
+            /// fmi3FreeInstance.
+            fn fmi3FreeInstance(instance: fmi3Instance) => free_instance;
+
+            /// fmi3EnterInitializationMode.
+            fn fmi3EnterInitializationMode(
+                instance: fmi3Instance,
+                tolerance_defined: fmi3Boolean,
+                tolerance: f64,
+                start_time: f64,
+                stop_time_defined: fmi3Boolean,
+                stop_time: f64,
+            ) -> fmi3Status => enter_initialization_mode;
+
+            /// fmi3ExitInitializationMode.
+            fn fmi3ExitInitializationMode(instance: fmi3Instance) -> fmi3Status => exit_initialization_mode;
+            /// fmi3Terminate.
+            fn fmi3Terminate(instance: fmi3Instance) -> fmi3Status => terminate;
+            /// fmi3Reset.
+            fn fmi3Reset(instance: fmi3Instance) -> fmi3Status => reset;
+            /// fmi3EnterConfigurationMode.
+            fn fmi3EnterConfigurationMode(instance: fmi3Instance) -> fmi3Status => enter_configuration_mode;
+            /// fmi3ExitConfigurationMode.
+            fn fmi3ExitConfigurationMode(instance: fmi3Instance) -> fmi3Status => exit_configuration_mode;
+
+            /// fmi3DoStep.
+            fn fmi3DoStep(
+                instance: fmi3Instance,
+                current_communication_point: f64,
+                communication_step_size: f64,
+                no_set_fmu_state_prior: fmi3Boolean,
+                event_handling_needed: *mut fmi3Boolean,
+                terminate_simulation: *mut fmi3Boolean,
+                early_return: *mut fmi3Boolean,
+                last_successful_time: *mut f64,
+            ) -> fmi3Status => do_step;
         }
 
-        /// fmi3InstantiateModelExchange: NULL (Co-Simulation only), with the reason logged.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3InstantiateModelExchange(
-            instance_name: $crate::types::fmi3String,
-            _token: $crate::types::fmi3String,
-            _resource_path: $crate::types::fmi3String,
-            _visible: $crate::types::fmi3Boolean,
-            _logging_on: $crate::types::fmi3Boolean,
-            instance_environment: $crate::types::fmi3InstanceEnvironment,
-            log_message: $crate::types::fmi3LogMessageCallback,
-        ) -> $crate::types::fmi3Instance {
-            unsafe {
-                $crate::api::instantiate_other(
-                    "fmi3InstantiateModelExchange",
-                    instance_name,
-                    instance_environment,
-                    log_message,
-                )
-            }
+        $crate::__fmi3_instantiate_other! {
+            fmi3InstantiateModelExchange();
+            fmi3InstantiateScheduledExecution(
+                _clock_update: fmi3ClockUpdateCallback,
+                _lock: fmi3LockPreemptionCallback,
+                _unlock: fmi3UnlockPreemptionCallback,
+            );
         }
+    };
+}
 
-        /// fmi3InstantiateCoSimulation.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
-            instance_name: $crate::types::fmi3String,
-            token: $crate::types::fmi3String,
-            resource_path: $crate::types::fmi3String,
-            visible: $crate::types::fmi3Boolean,
-            logging_on: $crate::types::fmi3Boolean,
-            event_mode_used: $crate::types::fmi3Boolean,
-            early_return_allowed: $crate::types::fmi3Boolean,
-            required: *const $crate::types::fmi3ValueReference,
-            n_required: usize,
-            instance_environment: $crate::types::fmi3InstanceEnvironment,
-            log_message: $crate::types::fmi3LogMessageCallback,
-            intermediate_update: $crate::types::fmi3IntermediateUpdateCallback,
-        ) -> $crate::types::fmi3Instance {
-            unsafe {
-                $crate::api::instantiate_co_simulation::<$model>(
-                    instance_name,
-                    token,
-                    resource_path,
-                    visible,
-                    logging_on,
-                    event_mode_used,
-                    early_return_allowed,
-                    required,
-                    n_required,
-                    instance_environment,
-                    log_message,
-                    intermediate_update,
-                )
-            }
-        }
-
-        /// fmi3InstantiateScheduledExecution: NULL (Co-Simulation only), with the reason logged.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3InstantiateScheduledExecution(
-            instance_name: $crate::types::fmi3String,
-            _token: $crate::types::fmi3String,
-            _resource_path: $crate::types::fmi3String,
-            _visible: $crate::types::fmi3Boolean,
-            _logging_on: $crate::types::fmi3Boolean,
-            instance_environment: $crate::types::fmi3InstanceEnvironment,
-            log_message: $crate::types::fmi3LogMessageCallback,
-            _clock_update: $crate::types::fmi3ClockUpdateCallback,
-            _lock: $crate::types::fmi3LockPreemptionCallback,
-            _unlock: $crate::types::fmi3UnlockPreemptionCallback,
-        ) -> $crate::types::fmi3Instance {
-            unsafe {
-                $crate::api::instantiate_other(
-                    "fmi3InstantiateScheduledExecution",
-                    instance_name,
-                    instance_environment,
-                    log_message,
-                )
-            }
-        }
-
-        /// fmi3FreeInstance.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3FreeInstance(instance: $crate::types::fmi3Instance) {
-            unsafe { $crate::api::free_instance::<$model>(instance) }
-        }
-
-        /// fmi3EnterInitializationMode.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3EnterInitializationMode(
-            instance: $crate::types::fmi3Instance,
-            tolerance_defined: $crate::types::fmi3Boolean,
-            tolerance: f64,
-            start_time: f64,
-            stop_time_defined: $crate::types::fmi3Boolean,
-            stop_time: f64,
-        ) -> $crate::types::fmi3Status {
-            unsafe {
-                $crate::api::enter_initialization_mode::<$model>(
-                    instance,
-                    tolerance_defined,
-                    tolerance,
-                    start_time,
-                    stop_time_defined,
-                    stop_time,
-                )
-            }
-        }
-
-        /// fmi3ExitInitializationMode.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3ExitInitializationMode(
-            instance: $crate::types::fmi3Instance,
-        ) -> $crate::types::fmi3Status {
-            unsafe { $crate::api::exit_initialization_mode::<$model>(instance) }
-        }
-
-        /// fmi3Terminate.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3Terminate(
-            instance: $crate::types::fmi3Instance,
-        ) -> $crate::types::fmi3Status {
-            unsafe { $crate::api::terminate::<$model>(instance) }
-        }
-
-        /// fmi3Reset.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3Reset(
-            instance: $crate::types::fmi3Instance,
-        ) -> $crate::types::fmi3Status {
-            unsafe { $crate::api::reset::<$model>(instance) }
-        }
-
-        /// fmi3EnterConfigurationMode.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3EnterConfigurationMode(
-            instance: $crate::types::fmi3Instance,
-        ) -> $crate::types::fmi3Status {
-            unsafe { $crate::api::enter_configuration_mode::<$model>(instance) }
-        }
-
-        /// fmi3ExitConfigurationMode.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3ExitConfigurationMode(
-            instance: $crate::types::fmi3Instance,
-        ) -> $crate::types::fmi3Status {
-            unsafe { $crate::api::exit_configuration_mode::<$model>(instance) }
-        }
-
-        /// fmi3DoStep.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3DoStep(
-            instance: $crate::types::fmi3Instance,
-            current_communication_point: f64,
-            communication_step_size: f64,
-            no_set_fmu_state_prior: $crate::types::fmi3Boolean,
-            event_handling_needed: *mut $crate::types::fmi3Boolean,
-            terminate_simulation: *mut $crate::types::fmi3Boolean,
-            early_return: *mut $crate::types::fmi3Boolean,
-            last_successful_time: *mut f64,
-        ) -> $crate::types::fmi3Status {
-            unsafe {
-                $crate::api::do_step::<$model>(
-                    instance,
-                    current_communication_point,
-                    communication_step_size,
-                    no_set_fmu_state_prior,
-                    event_handling_needed,
-                    terminate_simulation,
-                    early_return,
-                    last_successful_time,
-                )
-            }
-        }
+/// fmi3InstantiateModelExchange and fmi3InstantiateScheduledExecution: NULL (Co-Simulation only),
+/// with the reason logged under the function's name. Both begin with the same seven parameters,
+/// so a row lists only the ones after `logMessage`.
+/// Part of [`export_fmu!`](crate::export_fmu); not for direct use.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi3_instantiate_other {
+    ($($name:ident($($arg:ident: $t:ty),* $(,)?);)*) => {
+        $crate::__fmi3_extern! {$(
+            #[doc = concat!(stringify!($name), ": NULL (Co-Simulation only), with the reason logged.")]
+            fn $name(
+                instance_name: fmi3String,
+                _token: fmi3String,
+                _resource_path: fmi3String,
+                _visible: fmi3Boolean,
+                _logging_on: fmi3Boolean,
+                instance_environment: fmi3InstanceEnvironment,
+                log_message: fmi3LogMessageCallback,
+                $($arg: $t),*
+            ) -> fmi3Instance = api::instantiate_other(
+                stringify!($name),
+                instance_name,
+                instance_environment,
+                log_message,
+            );
+        )*}
     };
 }

@@ -4,84 +4,37 @@
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmi3_export_states {
-    ($model:ty) => {
-        /// fmi3GetFMUState.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3GetFMUState(
-            instance: $crate::types::fmi3Instance,
-            state: *mut $crate::types::fmi3FMUState,
-        ) -> $crate::types::fmi3Status {
-            unsafe { $crate::api::get_fmu_state::<$model>(instance, state) }
-        }
-
-        /// fmi3SetFMUState.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SetFMUState(
-            instance: $crate::types::fmi3Instance,
-            state: $crate::types::fmi3FMUState,
-        ) -> $crate::types::fmi3Status {
-            unsafe { $crate::api::set_fmu_state::<$model>(instance, state) }
-        }
-
-        /// fmi3FreeFMUState.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3FreeFMUState(
-            instance: $crate::types::fmi3Instance,
-            state: *mut $crate::types::fmi3FMUState,
-        ) -> $crate::types::fmi3Status {
-            unsafe { $crate::api::free_fmu_state::<$model>(instance, state) }
-        }
-
-        /// fmi3SerializedFMUStateSize.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SerializedFMUStateSize(
-            instance: $crate::types::fmi3Instance,
-            state: $crate::types::fmi3FMUState,
-            size: *mut usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe { $crate::api::serialized_fmu_state_size::<$model>(instance, state, size) }
-        }
-
-        /// fmi3SerializeFMUState.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SerializeFMUState(
-            instance: $crate::types::fmi3Instance,
-            state: $crate::types::fmi3FMUState,
-            serialized: *mut $crate::types::fmi3Byte,
-            size: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe { $crate::api::serialize_fmu_state::<$model>(instance, state, serialized, size) }
-        }
-
-        /// fmi3DeserializeFMUState.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3DeserializeFMUState(
-            instance: $crate::types::fmi3Instance,
-            serialized: *const $crate::types::fmi3Byte,
-            size: usize,
-            state: *mut $crate::types::fmi3FMUState,
-        ) -> $crate::types::fmi3Status {
-            unsafe {
-                $crate::api::deserialize_fmu_state::<$model>(instance, serialized, size, state)
-            }
+    () => {
+        $crate::__fmi3_forward! {
+            /// fmi3GetFMUState.
+            fn fmi3GetFMUState(instance: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status
+                => get_fmu_state;
+            /// fmi3SetFMUState.
+            fn fmi3SetFMUState(instance: fmi3Instance, state: fmi3FMUState) -> fmi3Status
+                => set_fmu_state;
+            /// fmi3FreeFMUState.
+            fn fmi3FreeFMUState(instance: fmi3Instance, state: *mut fmi3FMUState) -> fmi3Status
+                => free_fmu_state;
+            /// fmi3SerializedFMUStateSize.
+            fn fmi3SerializedFMUStateSize(
+                instance: fmi3Instance,
+                state: fmi3FMUState,
+                size: *mut usize,
+            ) -> fmi3Status => serialized_fmu_state_size;
+            /// fmi3SerializeFMUState.
+            fn fmi3SerializeFMUState(
+                instance: fmi3Instance,
+                state: fmi3FMUState,
+                serialized: *mut fmi3Byte,
+                size: usize,
+            ) -> fmi3Status => serialize_fmu_state;
+            /// fmi3DeserializeFMUState.
+            fn fmi3DeserializeFMUState(
+                instance: fmi3Instance,
+                serialized: *const fmi3Byte,
+                size: usize,
+                state: *mut fmi3FMUState,
+            ) -> fmi3Status => deserialize_fmu_state;
         }
     };
 }

@@ -4,583 +4,107 @@
 #[doc(hidden)]
 #[macro_export]
 macro_rules! __fmi3_export_values {
-    ($model:ty) => {
-        /// fmi3GetFloat32: this FMU has no Float32 variables.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3GetFloat32(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            values: *mut f32,
-            n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe {
-                $crate::api::no_such_type::<$model>(
-                    instance,
-                    $crate::machine::Call::Get("Float32"),
-                    "Float32",
-                    vr,
-                    nvr,
-                )
-            }
+    () => {
+        // The types this FMU has variables of: C names, element type, API functions.
+        $crate::__fmi3_get_set! {
+            fmi3GetFloat64, fmi3SetFloat64: fmi3Float64 => get_float64, set_float64;
+            fmi3GetInt32, fmi3SetInt32: fmi3Int32 => get_int32, set_int32;
+            fmi3GetUInt64, fmi3SetUInt64: fmi3UInt64 => get_uint64, set_uint64;
+            fmi3GetBoolean, fmi3SetBoolean: fmi3Boolean => get_boolean, set_boolean;
         }
 
-        /// fmi3SetFloat32: this FMU has no Float32 variables.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SetFloat32(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            values: *const f32,
-            n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe {
-                $crate::api::no_such_type::<$model>(
-                    instance,
-                    $crate::machine::Call::Set("Float32"),
-                    "Float32",
-                    vr,
-                    nvr,
-                )
-            }
+        // The types it has none of: C names, element type, the type's name in the refusal.
+        $crate::__fmi3_no_such_type! {
+            fmi3GetFloat32, fmi3SetFloat32: fmi3Float32, "Float32";
+            fmi3GetInt8, fmi3SetInt8: fmi3Int8, "Int8";
+            fmi3GetUInt8, fmi3SetUInt8: fmi3UInt8, "UInt8";
+            fmi3GetInt16, fmi3SetInt16: fmi3Int16, "Int16";
+            fmi3GetUInt16, fmi3SetUInt16: fmi3UInt16, "UInt16";
+            fmi3GetUInt32, fmi3SetUInt32: fmi3UInt32, "UInt32";
+            fmi3GetInt64, fmi3SetInt64: fmi3Int64, "Int64";
+            fmi3GetString, fmi3SetString: fmi3String, "String";
+            // A Binary value comes with its size: the extra array before the values.
+            fmi3GetBinary, fmi3SetBinary: fmi3Binary, "Binary", _value_sizes;
         }
 
-        /// fmi3GetFloat64.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3GetFloat64(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            values: *mut f64,
-            n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe { $crate::api::get_float64::<$model>(instance, vr, nvr, values, n_values) }
-        }
+        $crate::__fmi3_extern! {
+            /// fmi3GetNumberOfVariableDependencies: not provided (providesPerElementDependencies = false).
+            fn fmi3GetNumberOfVariableDependencies(
+                instance: fmi3Instance,
+                value_reference: fmi3ValueReference,
+                _n_dependencies: *mut usize,
+            ) -> fmi3Status = api::variable_dependencies::<M>(
+                instance,
+                Call::GetNumberOfVariableDependencies,
+                value_reference,
+            );
 
-        /// fmi3SetFloat64.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SetFloat64(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            values: *const f64,
-            n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe { $crate::api::set_float64::<$model>(instance, vr, nvr, values, n_values) }
+            /// fmi3GetVariableDependencies: not provided (providesPerElementDependencies = false).
+            fn fmi3GetVariableDependencies(
+                instance: fmi3Instance,
+                dependent: fmi3ValueReference,
+                _element_indices_of_dependent: *mut usize,
+                _independents: *mut fmi3ValueReference,
+                _element_indices_of_independents: *mut usize,
+                _dependency_kinds: *mut fmi3DependencyKind,
+                _n_dependencies: usize,
+            ) -> fmi3Status = api::variable_dependencies::<M>(
+                instance,
+                Call::GetVariableDependencies,
+                dependent,
+            );
         }
+    };
+}
 
-        /// fmi3GetInt8: this FMU has no Int8 variables.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3GetInt8(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            values: *mut i8,
-            n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe {
-                $crate::api::no_such_type::<$model>(
-                    instance,
-                    $crate::machine::Call::Get("Int8"),
-                    "Int8",
-                    vr,
-                    nvr,
-                )
-            }
+/// fmi3Get{Type} and fmi3Set{Type} of the types with variables. The standard gives every type
+/// the same pair of signatures up to the element type, which the getter writes (`*mut`) and the
+/// setter reads (`*const`), so one row per type writes both, through one arm for either.
+/// Part of [`export_fmu!`](crate::export_fmu); not for direct use.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi3_get_set {
+    ($($get:ident, $set:ident: $t:ty => $get_api:ident, $set_api:ident;)*) => {$(
+        $crate::__fmi3_get_set!(@one $get, mut $t => $get_api);
+        $crate::__fmi3_get_set!(@one $set, const $t => $set_api);
+    )*};
+    (@one $name:ident, $pointer:tt $t:ty => $api:ident) => {
+        $crate::__fmi3_forward! {
+            #[doc = concat!(stringify!($name), ".")]
+            fn $name(
+                instance: fmi3Instance,
+                vr: *const fmi3ValueReference,
+                nvr: usize,
+                values: *$pointer $t,
+                n_values: usize,
+            ) -> fmi3Status => $api;
         }
+    };
+}
 
-        /// fmi3SetInt8: this FMU has no Int8 variables.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SetInt8(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            values: *const i8,
-            n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe {
-                $crate::api::no_such_type::<$model>(
-                    instance,
-                    $crate::machine::Call::Set("Int8"),
-                    "Int8",
-                    vr,
-                    nvr,
-                )
-            }
-        }
-
-        /// fmi3GetUInt8: this FMU has no UInt8 variables.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3GetUInt8(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            values: *mut u8,
-            n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe {
-                $crate::api::no_such_type::<$model>(
-                    instance,
-                    $crate::machine::Call::Get("UInt8"),
-                    "UInt8",
-                    vr,
-                    nvr,
-                )
-            }
-        }
-
-        /// fmi3SetUInt8: this FMU has no UInt8 variables.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SetUInt8(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            values: *const u8,
-            n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe {
-                $crate::api::no_such_type::<$model>(
-                    instance,
-                    $crate::machine::Call::Set("UInt8"),
-                    "UInt8",
-                    vr,
-                    nvr,
-                )
-            }
-        }
-
-        /// fmi3GetInt16: this FMU has no Int16 variables.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3GetInt16(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            values: *mut i16,
-            n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe {
-                $crate::api::no_such_type::<$model>(
-                    instance,
-                    $crate::machine::Call::Get("Int16"),
-                    "Int16",
-                    vr,
-                    nvr,
-                )
-            }
-        }
-
-        /// fmi3SetInt16: this FMU has no Int16 variables.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SetInt16(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            values: *const i16,
-            n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe {
-                $crate::api::no_such_type::<$model>(
-                    instance,
-                    $crate::machine::Call::Set("Int16"),
-                    "Int16",
-                    vr,
-                    nvr,
-                )
-            }
-        }
-
-        /// fmi3GetUInt16: this FMU has no UInt16 variables.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3GetUInt16(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            values: *mut u16,
-            n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe {
-                $crate::api::no_such_type::<$model>(
-                    instance,
-                    $crate::machine::Call::Get("UInt16"),
-                    "UInt16",
-                    vr,
-                    nvr,
-                )
-            }
-        }
-
-        /// fmi3SetUInt16: this FMU has no UInt16 variables.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SetUInt16(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            values: *const u16,
-            n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe {
-                $crate::api::no_such_type::<$model>(
-                    instance,
-                    $crate::machine::Call::Set("UInt16"),
-                    "UInt16",
-                    vr,
-                    nvr,
-                )
-            }
-        }
-
-        /// fmi3GetInt32.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3GetInt32(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            values: *mut i32,
-            n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe { $crate::api::get_int32::<$model>(instance, vr, nvr, values, n_values) }
-        }
-
-        /// fmi3SetInt32.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SetInt32(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            values: *const i32,
-            n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe { $crate::api::set_int32::<$model>(instance, vr, nvr, values, n_values) }
-        }
-
-        /// fmi3GetUInt32: this FMU has no UInt32 variables.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3GetUInt32(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            values: *mut u32,
-            n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe {
-                $crate::api::no_such_type::<$model>(
-                    instance,
-                    $crate::machine::Call::Get("UInt32"),
-                    "UInt32",
-                    vr,
-                    nvr,
-                )
-            }
-        }
-
-        /// fmi3SetUInt32: this FMU has no UInt32 variables.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SetUInt32(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            values: *const u32,
-            n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe {
-                $crate::api::no_such_type::<$model>(
-                    instance,
-                    $crate::machine::Call::Set("UInt32"),
-                    "UInt32",
-                    vr,
-                    nvr,
-                )
-            }
-        }
-
-        /// fmi3GetInt64: this FMU has no Int64 variables.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3GetInt64(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            values: *mut i64,
-            n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe {
-                $crate::api::no_such_type::<$model>(
-                    instance,
-                    $crate::machine::Call::Get("Int64"),
-                    "Int64",
-                    vr,
-                    nvr,
-                )
-            }
-        }
-
-        /// fmi3SetInt64: this FMU has no Int64 variables.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SetInt64(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            values: *const i64,
-            n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe {
-                $crate::api::no_such_type::<$model>(
-                    instance,
-                    $crate::machine::Call::Set("Int64"),
-                    "Int64",
-                    vr,
-                    nvr,
-                )
-            }
-        }
-
-        /// fmi3GetUInt64.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3GetUInt64(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            values: *mut u64,
-            n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe { $crate::api::get_uint64::<$model>(instance, vr, nvr, values, n_values) }
-        }
-
-        /// fmi3SetUInt64.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SetUInt64(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            values: *const u64,
-            n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe { $crate::api::set_uint64::<$model>(instance, vr, nvr, values, n_values) }
-        }
-
-        /// fmi3GetBoolean.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3GetBoolean(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            values: *mut $crate::types::fmi3Boolean,
-            n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe { $crate::api::get_boolean::<$model>(instance, vr, nvr, values, n_values) }
-        }
-
-        /// fmi3SetBoolean.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SetBoolean(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            values: *const $crate::types::fmi3Boolean,
-            n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe { $crate::api::set_boolean::<$model>(instance, vr, nvr, values, n_values) }
-        }
-
-        /// fmi3GetString: this FMU has no String variables.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3GetString(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            values: *mut $crate::types::fmi3String,
-            n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe {
-                $crate::api::no_such_type::<$model>(
-                    instance,
-                    $crate::machine::Call::Get("String"),
-                    "String",
-                    vr,
-                    nvr,
-                )
-            }
-        }
-
-        /// fmi3SetString: this FMU has no String variables.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SetString(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            values: *const $crate::types::fmi3String,
-            n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe {
-                $crate::api::no_such_type::<$model>(
-                    instance,
-                    $crate::machine::Call::Set("String"),
-                    "String",
-                    vr,
-                    nvr,
-                )
-            }
-        }
-
-        /// fmi3GetBinary: this FMU has no Binary variables.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3GetBinary(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            _value_sizes: *mut usize,
-            _values: *mut $crate::types::fmi3Binary,
-            _n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe {
-                $crate::api::no_such_type::<$model>(
-                    instance,
-                    $crate::machine::Call::Get("Binary"),
-                    "Binary",
-                    vr,
-                    nvr,
-                )
-            }
-        }
-
-        /// fmi3SetBinary: this FMU has no Binary variables.
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3SetBinary(
-            instance: $crate::types::fmi3Instance,
-            vr: *const $crate::types::fmi3ValueReference,
-            nvr: usize,
-            _value_sizes: *const usize,
-            _values: *const $crate::types::fmi3Binary,
-            _n_values: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe {
-                $crate::api::no_such_type::<$model>(
-                    instance,
-                    $crate::machine::Call::Set("Binary"),
-                    "Binary",
-                    vr,
-                    nvr,
-                )
-            }
-        }
-
-        /// fmi3GetNumberOfVariableDependencies: not provided (providesPerElementDependencies = false).
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3GetNumberOfVariableDependencies(
-            instance: $crate::types::fmi3Instance,
-            value_reference: $crate::types::fmi3ValueReference,
-            _n_dependencies: *mut usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe {
-                $crate::api::variable_dependencies::<$model>(
-                    instance,
-                    $crate::machine::Call::GetNumberOfVariableDependencies,
-                    value_reference,
-                )
-            }
-        }
-
-        /// fmi3GetVariableDependencies: not provided (providesPerElementDependencies = false).
-        ///
-        /// # Safety
-        /// As the FMI 3.0 standard requires of the host (see `fmi3::api`).
-        #[no_mangle]
-        pub unsafe extern "C" fn fmi3GetVariableDependencies(
-            instance: $crate::types::fmi3Instance,
-            dependent: $crate::types::fmi3ValueReference,
-            _element_indices_of_dependent: *mut usize,
-            _independents: *mut $crate::types::fmi3ValueReference,
-            _element_indices_of_independents: *mut usize,
-            _dependency_kinds: *mut $crate::types::fmi3DependencyKind,
-            _n_dependencies: usize,
-        ) -> $crate::types::fmi3Status {
-            unsafe {
-                $crate::api::variable_dependencies::<$model>(
-                    instance,
-                    $crate::machine::Call::GetVariableDependencies,
-                    dependent,
-                )
-            }
+/// fmi3Get{Type} and fmi3Set{Type} of the types no variable of this FMU has: the signatures of
+/// [`__fmi3_get_set!`](crate::__fmi3_get_set) (Binary's with the sizes array first), and one
+/// refusal, [`no_such_type`](crate::api::no_such_type), that names the type.
+/// Part of [`export_fmu!`](crate::export_fmu); not for direct use.
+#[doc(hidden)]
+#[macro_export]
+macro_rules! __fmi3_no_such_type {
+    ($($get:ident, $set:ident: $t:ty, $type_name:literal $(, $sizes:ident)?;)*) => {$(
+        $crate::__fmi3_no_such_type!(@one $get, Get, mut $t, $type_name $(, $sizes)?);
+        $crate::__fmi3_no_such_type!(@one $set, Set, const $t, $type_name $(, $sizes)?);
+    )*};
+    (@one $name:ident, $direction:ident, $pointer:tt $t:ty, $type_name:literal $(, $sizes:ident)?) => {
+        $crate::__fmi3_extern! {
+            #[doc = concat!(stringify!($name), ": this FMU has no ", $type_name, " variables.")]
+            fn $name(
+                instance: fmi3Instance,
+                vr: *const fmi3ValueReference,
+                nvr: usize,
+                $($sizes: *$pointer usize,)?
+                _values: *$pointer $t,
+                _n_values: usize,
+            ) -> fmi3Status
+                = api::no_such_type::<M>(instance, Call::$direction($type_name), $type_name, vr, nvr);
         }
     };
 }
