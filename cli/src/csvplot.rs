@@ -118,20 +118,18 @@ pub fn plot_csv(csv: &Path, png: &Path) -> Result<(), CliError> {
         }
     };
     let panels = [
-        Panel {
-            title: "(a) inner ring displacement".into(),
-            x_label: "time (s)".into(),
-            y_label: "displacement (µm)".into(),
-            series: vec![series("x", 1e6, 0), series("y", 1e6, 1)],
-            ..Default::default()
-        },
-        Panel {
-            title: "(b) x-acceleration".into(),
-            x_label: "time (s)".into(),
-            y_label: "ax (m/s²)".into(),
-            series: vec![series("ax", 1.0, 3)],
-            ..Default::default()
-        },
+        Panel::new(
+            "(a) inner ring displacement",
+            "time (s)",
+            "displacement (µm)",
+            vec![series("x", 1e6, 0), series("y", 1e6, 1)],
+        ),
+        Panel::new(
+            "(b) x-acceleration",
+            "time (s)",
+            "ax (m/s²)",
+            vec![series("ax", 1.0, 3)],
+        ),
     ];
     let title = format!("{}", csv.file_name().unwrap_or_default().to_string_lossy());
     draw_figure(png, (1400, 900), &title, 2, 1, &panels)

@@ -6,6 +6,7 @@
 use std::path::Path;
 use std::sync::Once;
 
+use bearing::signal::Spectrum;
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
 use plotters::style::FontStyle;
@@ -35,7 +36,7 @@ pub struct Marker {
 }
 
 /// One chart of a figure.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub struct Panel {
     /// Caption above the chart, e.g. "(a) peak".
     pub title: String,
@@ -49,6 +50,59 @@ pub struct Panel {
     pub markers: Vec<Marker>,
     /// x range; None: the data's.
     pub x_range: Option<(f64, f64)>,
+}
+
+impl Series {
+    /// A curve without a legend entry.
+    pub fn unlabelled(points: Vec<(f64, f64)>, color: usize) -> Series {
+        Series {
+            label: String::new(),
+            points,
+            color,
+        }
+    }
+}
+
+/// The (frequency, amplitude) points of `spectrum` up to `max_frequency`.
+pub fn spectrum_points(spectrum: &Spectrum, max_frequency: f64) -> Vec<(f64, f64)> {
+    spectrum
+        .frequencies()
+        .zip(&spectrum.amplitudes)
+        .take_while(|(f, _)| *f <= max_frequency)
+        .map(|(f, &a)| (f, a))
+        .collect()
+}
+
+impl Panel {
+    /// A chart of `series` with its caption and axis labels: no markers, the data's x range.
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+        series: Vec<Series>,
+    ) -> Panel {
+        Panel {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            series,
+            markers: Vec::new(),
+            x_range: None,
+        }
+    }
+
+    /// The chart with its x axis from 0 to `x_max`.
+    pub fn with_x_up_to(self, x_max: f64) -> Panel {
+        Panel {
+            x_range: Some((0.0, x_max)),
+            ..self
+        }
+    }
+
+    /// The chart with vertical `markers`.
+    pub fn with_markers(self, markers: Vec<Marker>) -> Panel {
+        Panel { markers, ..self }
+    }
 }
 
 static FONTS: Once = Once::new();
@@ -465,24 +519,19 @@ mod tests {
         let dir = std::env::temp_dir().join(format!("bearing-plot-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("t.png");
-        let panel = Panel {
-            title: "(a) test".into(),
-            x_label: "frequency (Hz)".into(),
-            y_label: "amplitude (g)".into(),
-            series: vec![Series {
-                label: "sine".into(),
-                points: (0..100)
-                    .map(|k| (k as f64, (k as f64 / 10.0).sin()))
-                    .collect(),
-                color: 0,
-            }],
-            markers: vec![Marker {
+        let sine = Series {
+            label: "sine".into(),
+            points: (0..100)
+                .map(|k| (k as f64, (k as f64 / 10.0).sin()))
+                .collect(),
+            color: 0,
+        };
+        let panel = Panel::new("(a) test", "frequency (Hz)", "amplitude (g)", vec![sine])
+            .with_markers(vec![Marker {
                 x: 50.0,
                 label: "BPFI".into(),
                 color: 3,
-            }],
-            x_range: None,
-        };
+            }]);
         draw_figure(
             &path,
             (400, 300),

@@ -9,7 +9,7 @@ use bearing::signal::{amplitude_spectrum, envelope_spectrum, Spectrum, Statistic
 use serde::Serialize;
 
 use crate::error::CliError;
-use crate::plot::{draw_figure, min_max_decimated, Marker, Panel, Series};
+use crate::plot::{draw_figure, min_max_decimated, spectrum_points, Marker, Panel, Series};
 use crate::run::{Recording, RunSpec};
 
 /// Column names of signal.csv: time, then every output of MODEL.md section 12, in SI units.
@@ -127,20 +127,6 @@ pub fn inner_race_markers(f: &CharacteristicFrequencies, harmonics: usize) -> Ve
     markers
 }
 
-fn spectrum_series(spectrum: &Spectrum, max_frequency: f64, color: usize) -> Series {
-    let points: Vec<(f64, f64)> = spectrum
-        .frequencies()
-        .zip(&spectrum.amplitudes)
-        .take_while(|(f, _)| *f <= max_frequency)
-        .map(|(f, &a)| (f, a))
-        .collect();
-    Series {
-        label: String::new(),
-        points: min_max_decimated(&points, 4000),
-        color,
-    }
-}
-
 /// The four panels of a record: whole record, a 0.1 s detail, spectrum, envelope spectrum.
 #[allow(clippy::too_many_arguments)]
 pub fn record_panels(
@@ -161,45 +147,40 @@ pub fn record_panels(
         .take_while(|p| p.0 <= t0 + 0.1)
         .collect();
     let nyquist = spectrum.frequency(spectrum.amplitudes.len().saturating_sub(1));
+    let time_panel = |title: String, points: Vec<(f64, f64)>| {
+        let series = vec![Series::unlabelled(points, 0)];
+        Panel::new(title, "time (s)", format!("acceleration ({unit})"), series)
+    };
+    let spectrum_panel = |title: String, amplitude: &str, spectrum: &Spectrum, max: f64| {
+        let points = min_max_decimated(&spectrum_points(spectrum, max), 4000);
+        let series = vec![Series::unlabelled(points, 0)];
+        Panel::new(
+            title,
+            "frequency (Hz)",
+            format!("{amplitude} ({unit})"),
+            series,
+        )
+        .with_x_up_to(max)
+    };
     vec![
-        Panel {
-            title: format!("(a) {what}: time signal"),
-            x_label: "time (s)".into(),
-            y_label: format!("acceleration ({unit})"),
-            series: vec![Series {
-                label: String::new(),
-                points: min_max_decimated(&points, 4000),
-                color: 0,
-            }],
-            ..Default::default()
-        },
-        Panel {
-            title: format!("(b) {what}: first 0.1 s"),
-            x_label: "time (s)".into(),
-            y_label: format!("acceleration ({unit})"),
-            series: vec![Series {
-                label: String::new(),
-                points: detail,
-                color: 0,
-            }],
-            ..Default::default()
-        },
-        Panel {
-            title: format!("(c) {what}: amplitude spectrum (Hann)"),
-            x_label: "frequency (Hz)".into(),
-            y_label: format!("amplitude ({unit})"),
-            series: vec![spectrum_series(spectrum, nyquist, 0)],
-            x_range: Some((0.0, nyquist)),
-            ..Default::default()
-        },
-        Panel {
-            title: format!("(d) {what}: envelope spectrum"),
-            x_label: "frequency (Hz)".into(),
-            y_label: format!("envelope amplitude ({unit})"),
-            series: vec![spectrum_series(envelope, envelope_max_frequency, 0)],
-            markers,
-            x_range: Some((0.0, envelope_max_frequency)),
-        },
+        time_panel(
+            format!("(a) {what}: time signal"),
+            min_max_decimated(&points, 4000),
+        ),
+        time_panel(format!("(b) {what}: first 0.1 s"), detail),
+        spectrum_panel(
+            format!("(c) {what}: amplitude spectrum (Hann)"),
+            "amplitude",
+            spectrum,
+            nyquist,
+        ),
+        spectrum_panel(
+            format!("(d) {what}: envelope spectrum"),
+            "envelope amplitude",
+            envelope,
+            envelope_max_frequency,
+        )
+        .with_markers(markers),
     ]
 }
 

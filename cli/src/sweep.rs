@@ -235,21 +235,17 @@ pub fn plot_figure(figure: Figure, rows: &[SweepRow], path: &Path) -> Result<(),
     let curves = curves(figure, rows);
     let (curve_label, x_label) = figure.axes();
     let panels: Vec<Panel> = (0..8)
-        .map(|s| Panel {
-            title: PANEL_TITLES[s].into(),
-            x_label: x_label.into(),
-            y_label: Statistics::NAMES[s].into(),
-            series: curves
+        .map(|s| {
+            // the colour bar names the curves
+            let series = curves
                 .values()
                 .enumerate()
-                .map(|(c, (_, points))| Series {
-                    // the colour bar names the curves
-                    label: String::new(),
-                    points: points.iter().map(|(x, st)| (*x, st.values()[s])).collect(),
-                    color: c,
+                .map(|(c, (_, points))| {
+                    let points = points.iter().map(|(x, st)| (*x, st.values()[s])).collect();
+                    Series::unlabelled(points, c)
                 })
-                .collect(),
-            ..Default::default()
+                .collect();
+            Panel::new(PANEL_TITLES[s], x_label, Statistics::NAMES[s], series)
         })
         .collect();
     let scale = ColorScale {

@@ -7,7 +7,9 @@ use bearing::signal::Spectrum;
 
 use super::{Criterion, CwruReport, SignalReport, ENVELOPE_PEAK_BAND};
 use crate::error::CliError;
-use crate::plot::{draw_figure_with_y_ranges, min_max_decimated, Marker, Panel, Series};
+use crate::plot::{
+    draw_figure_with_y_ranges, min_max_decimated, spectrum_points, Marker, Panel, Series,
+};
 use crate::simulate::inner_race_markers;
 
 /// The figure: time signals (top) and envelope spectra (bottom), measured left, simulated
@@ -21,30 +23,24 @@ pub fn draw_comparison(
 ) -> Result<(), CliError> {
     let rate = report.analysis_sample_rate;
     let shown = 0.2;
-    let time_series = |signal: &[f64], color: usize| {
+    let time_panel = |title: String, x_label: &str, y_label: &str, signal: &[f64], color| {
         let points: Vec<(f64, f64)> = signal
             .iter()
             .enumerate()
             .map(|(k, &v)| (k as f64 / rate, v))
             .take_while(|p| p.0 <= shown)
             .collect();
-        Series {
-            label: String::new(),
-            points: min_max_decimated(&points, 4000),
-            color,
-        }
-    };
-    let envelope_series = |s: &Spectrum, color: usize| Series {
-        label: String::new(),
-        points: s
-            .frequencies()
-            .zip(&s.amplitudes)
-            .take_while(|(fr, _)| *fr <= ENVELOPE_PEAK_BAND.1)
-            .map(|(fr, &a)| (fr, a))
-            .collect(),
-        color,
+        let series = vec![Series::unlabelled(min_max_decimated(&points, 4000), color)];
+        Panel::new(title, x_label, y_label, series).with_x_up_to(shown)
     };
     let markers = fault_markers(report, f);
+    let envelope_panel = |title: String, envelope: &Spectrum, color| {
+        let points = spectrum_points(envelope, ENVELOPE_PEAK_BAND.1);
+        let series = vec![Series::unlabelled(points, color)];
+        Panel::new(title, "frequency (Hz)", "envelope amplitude (g)", series)
+            .with_x_up_to(ENVELOPE_PEAK_BAND.1)
+            .with_markers(markers.clone())
+    };
     let (m, s) = (&report.measured, &report.simulated.signal);
     let line_text = |r: &SignalReport| {
         format!(
@@ -60,43 +56,35 @@ pub fn draw_comparison(
         )
     };
     let panels = vec![
-        Panel {
-            title: format!("(a) measured {}: {}", report.variable, stats_text(m)),
-            x_label: "time (s)".into(),
-            y_label: "acceleration (g)".into(),
-            series: vec![time_series(measured.0, 0)],
-            x_range: Some((0.0, shown)),
-            ..Default::default()
-        },
-        Panel {
-            title: format!(
+        time_panel(
+            format!("(a) measured {}: {}", report.variable, stats_text(m)),
+            "time (s)",
+            "acceleration (g)",
+            measured.0,
+            0,
+        ),
+        time_panel(
+            format!(
                 "(b) simulated {}, W = {:.4} mm: {}",
                 report.fault_code,
                 report.simulated.defect_width_mm,
                 stats_text(s)
             ),
-            x_label: "time after settling (s)".into(),
-            y_label: "sensor acceleration (g)".into(),
-            series: vec![time_series(simulated.0, 3)],
-            x_range: Some((0.0, shown)),
-            ..Default::default()
-        },
-        Panel {
-            title: format!("(c) measured envelope spectrum: {}", line_text(m)),
-            x_label: "frequency (Hz)".into(),
-            y_label: "envelope amplitude (g)".into(),
-            series: vec![envelope_series(measured.1, 0)],
-            markers: markers.clone(),
-            x_range: Some((0.0, ENVELOPE_PEAK_BAND.1)),
-        },
-        Panel {
-            title: format!("(d) simulated envelope spectrum: {}", line_text(s)),
-            x_label: "frequency (Hz)".into(),
-            y_label: "envelope amplitude (g)".into(),
-            series: vec![envelope_series(simulated.1, 3)],
-            markers,
-            x_range: Some((0.0, ENVELOPE_PEAK_BAND.1)),
-        },
+            "time after settling (s)",
+            "sensor acceleration (g)",
+            simulated.0,
+            3,
+        ),
+        envelope_panel(
+            format!("(c) measured envelope spectrum: {}", line_text(m)),
+            measured.1,
+            0,
+        ),
+        envelope_panel(
+            format!("(d) simulated envelope spectrum: {}", line_text(s)),
+            simulated.1,
+            3,
+        ),
     ];
     let shared = |a: &Panel, b: &Panel| {
         let (lo, hi) = a

@@ -161,28 +161,22 @@ pub fn plot_psds(features: &[SpectralFeatures], path: &Path) -> Result<(), CliEr
             color: i,
         })
         .collect();
-    let panel = Panel {
-        title: format!(
+    let band_edges = [RESONANCE_BAND.0, RESONANCE_BAND.1].map(|x| Marker {
+        x,
+        label: String::new(),
+        color: 7,
+    });
+    let panel = Panel::new(
+        format!(
             "Welch PSD of the drive-end channels ({WELCH_SEGMENT}-sample Hann segments, {} Hz)",
             ANALYSIS_RATE
         ),
-        x_label: "frequency (Hz)".into(),
-        y_label: "PSD (dB re 1 g²/Hz)".into(),
+        "frequency (Hz)",
+        "PSD (dB re 1 g²/Hz)",
         series,
-        markers: vec![
-            Marker {
-                x: RESONANCE_BAND.0,
-                label: String::new(),
-                color: 7,
-            },
-            Marker {
-                x: RESONANCE_BAND.1,
-                label: String::new(),
-                color: 7,
-            },
-        ],
-        x_range: Some((0.0, ANALYSIS_RATE / 2.0)),
-    };
+    )
+    .with_markers(band_edges.into())
+    .with_x_up_to(ANALYSIS_RATE / 2.0);
     draw_figure(path, (1400, 700), "", 1, 1, &[panel])
 }
 
