@@ -267,7 +267,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
                 report.statistics.kurtosis_factor,
                 report.statistics.crest_factor,
                 report.statistics.rms,
-                report.bpfi_hz,
+                report.pass_frequencies.bpfi_hz,
             );
         }
         Command::Plot { csv, out } => {

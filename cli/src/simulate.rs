@@ -248,6 +248,31 @@ pub fn simulate(spec: &RunSpec, out: &Path) -> Result<SimulateReport, CliError> 
     Ok(report)
 }
 
+/// The four pass frequencies as reports write them \[Hz\] (flattened: keys `bpfi_hz`, `bpfo_hz`,
+/// `ftf_hz`, `bsf_hz`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct PassFrequencies {
+    /// Ball pass frequency, inner race \[Hz\].
+    pub bpfi_hz: f64,
+    /// Ball pass frequency, outer race \[Hz\].
+    pub bpfo_hz: f64,
+    /// Fundamental train frequency \[Hz\].
+    pub ftf_hz: f64,
+    /// Ball spin frequency \[Hz\].
+    pub bsf_hz: f64,
+}
+
+impl From<&CharacteristicFrequencies> for PassFrequencies {
+    fn from(f: &CharacteristicFrequencies) -> Self {
+        PassFrequencies {
+            bpfi_hz: f.bpfi,
+            bpfo_hz: f.bpfo,
+            ftf_hz: f.ftf,
+            bsf_hz: f.bsf,
+        }
+    }
+}
+
 /// How the record was simulated (statistics.json `run`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RunReport {
@@ -288,14 +313,9 @@ pub struct SimulateReport {
     pub statistics: Statistics,
     /// Shaft frequency \[Hz\].
     pub shaft_frequency_hz: f64,
-    /// BPFI \[Hz\].
-    pub bpfi_hz: f64,
-    /// BPFO \[Hz\].
-    pub bpfo_hz: f64,
-    /// FTF \[Hz\].
-    pub ftf_hz: f64,
-    /// BSF \[Hz\].
-    pub bsf_hz: f64,
+    /// BPFI, BPFO, FTF, BSF.
+    #[serde(flatten)]
+    pub pass_frequencies: PassFrequencies,
     /// Strongest envelope line within 3 % of BPFI \[Hz\].
     pub envelope_line_near_bpfi_hz: Option<f64>,
     /// Its amplitude \[m/s²\].
@@ -316,10 +336,7 @@ fn statistics_report(
         unit: "m/s^2",
         statistics: *statistics,
         shaft_frequency_hz: f.shaft,
-        bpfi_hz: f.bpfi,
-        bpfo_hz: f.bpfo,
-        ftf_hz: f.ftf,
-        bsf_hz: f.bsf,
+        pass_frequencies: f.into(),
         envelope_line_near_bpfi_hz: envelope_line.map(|l| l.frequency),
         envelope_line_near_bpfi_amplitude: envelope_line.map(|l| l.amplitude),
         run: RunReport {

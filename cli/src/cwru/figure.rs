@@ -7,6 +7,7 @@ use bearing::signal::Spectrum;
 
 use super::{Criterion, CwruReport, SignalReport, ENVELOPE_PEAK_BAND};
 use crate::error::CliError;
+use crate::identify::file_name;
 use crate::plot::{
     draw_figure_with_y_ranges, min_max_decimated, spectrum_points, Marker, Panel, Series,
 };
@@ -108,10 +109,7 @@ pub fn draw_comparison(
     let title = format!(
         "CWRU {} ({} rpm): measured (left), simulated (right); criteria: line {}, RMS {}, \
          kurtosis {}",
-        Path::new(&report.file)
-            .file_name()
-            .unwrap_or_default()
-            .to_string_lossy(),
+        file_name(Path::new(&report.file)),
         report.rpm,
         verdict(&report.criteria.envelope_line),
         verdict(&report.criteria.rms),

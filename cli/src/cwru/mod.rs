@@ -22,7 +22,7 @@ mod report;
 
 use std::path::{Path, PathBuf};
 
-use bearing::model::{characteristic_frequencies, rpm_to_rad_per_s, CharacteristicFrequencies};
+use bearing::model::{characteristic_frequencies, CharacteristicFrequencies};
 use bearing::signal::{decimate, envelope_spectrum, Band, Spectrum, Statistics};
 use serde::Serialize;
 
@@ -132,6 +132,34 @@ pub fn simulate_sensor_g(spec: &RunSpec) -> Result<Vec<f64>, CliError> {
         .collect())
 }
 
+/// A matching case simulated like a record: what its `sensor_acceleration` in g shows.
+pub struct SimulatedSignal {
+    /// The case's characteristic frequencies.
+    pub frequencies: CharacteristicFrequencies,
+    /// The sensor acceleration \[g\] at the case's sample rate.
+    pub signal_g: Vec<f64>,
+    /// Its statistics, envelope line and diagnosis.
+    pub report: SignalReport,
+    /// Its envelope spectrum \[g\] (after `band`, if any).
+    pub envelope: Spectrum,
+}
+
+impl SimulatedSignal {
+    /// Simulates `case` and analyses its signal as [`analyse`] does a record's.
+    pub fn of(case: &MatchingCase, band: Option<Band>) -> Result<SimulatedSignal, CliError> {
+        let spec = &case.spec;
+        let frequencies = characteristic_frequencies(&spec.params, spec.inputs.shaft_speed);
+        let signal_g = simulate_sensor_g(spec)?;
+        let (report, envelope) = analyse(&signal_g, spec.sample_rate, band, &frequencies)?;
+        Ok(SimulatedSignal {
+            frequencies,
+            signal_g,
+            report,
+            envelope,
+        })
+    }
+}
+
 /// Runs the whole comparison; writes DIR/report.json, DIR/table.md (measured beside simulated),
 /// DIR/cwru.png and the envelope spectra DIR/envelope_measured.csv, DIR/envelope_simulated.csv
 /// (g); returns the report.
@@ -173,12 +201,11 @@ pub fn cwru(job: &CwruJob) -> Result<CwruReport, CliError> {
         eprintln!("warning: {w}");
     }
     let rpm = case.rpm;
-    let f = characteristic_frequencies(&case.spec.params, rpm_to_rad_per_s(rpm));
+    let simulated = SimulatedSignal::of(&case, job.band)?;
+    let f = simulated.frequencies;
     let fault = fault_frequency(case.fault, &f);
     let (measured_report, envelope) = analyse(&measured, rate, job.band, &f)?;
-    let simulated_g = simulate_sensor_g(&case.spec)?;
-    let (simulated_signal, simulated_envelope) = analyse(&simulated_g, rate, job.band, &f)?;
-    let criteria = criteria(fault.as_ref(), &measured_report, &simulated_signal);
+    let criteria = criteria(fault.as_ref(), &measured_report, &simulated.report);
 
     std::fs::create_dir_all(&job.out).map_err(|e| CliError::io(&job.out, e))?;
     let report = CwruReport {
@@ -196,10 +223,7 @@ pub fn cwru(job: &CwruJob) -> Result<CwruReport, CliError> {
         warnings,
         band_hz: job.band.map(|b| [b.low, b.high]),
         shaft_hz: f.shaft,
-        bpfi_hz: f.bpfi,
-        bpfo_hz: f.bpfo,
-        ftf_hz: f.ftf,
-        bsf_hz: f.bsf,
+        pass_frequencies: (&f).into(),
         fault_frequency: fault,
         envelope_peak_hz: measured_report.envelope_peak_hz,
         envelope_peak_amplitude: measured_report.envelope_peak_amplitude,
@@ -216,7 +240,7 @@ pub fn cwru(job: &CwruJob) -> Result<CwruReport, CliError> {
         fault_lines: measured_report.fault_lines.clone(),
         measured: measured_report,
         simulated: SimulatedReport {
-            signal: simulated_signal,
+            signal: simulated.report,
             speed_rpm: rpm,
             defect_width_mm: case.defect_width_mm,
             load_n: case.load_n,
@@ -233,7 +257,7 @@ pub fn cwru(job: &CwruJob) -> Result<CwruReport, CliError> {
     )?;
     write_spectrum_csv(
         &job.out.join("envelope_simulated.csv"),
-        &[("envelope_amplitude_g", &simulated_envelope)],
+        &[("envelope_amplitude_g", &simulated.envelope)],
     )?;
     let report_path = job.out.join("report.json");
     std::fs::write(
@@ -248,7 +272,7 @@ pub fn cwru(job: &CwruJob) -> Result<CwruReport, CliError> {
         &job.out.join("cwru.png"),
         &report,
         (&measured, &envelope),
-        (&simulated_g, &simulated_envelope),
+        (&simulated.signal_g, &simulated.envelope),
         &f,
     )?;
     Ok(report)

@@ -2,18 +2,17 @@
 
 use std::path::Path;
 
-use bearing::model::characteristic_frequencies;
 use bearing::signal::Statistics;
 use serde::Serialize;
 
 use super::{
-    analyse, fault_frequency, simulate_sensor_g, Criteria, Criterion, Diagnosis, FaultFrequency,
-    FaultLine, SignalReport, SETTLE,
+    fault_frequency, Criteria, Criterion, Diagnosis, FaultFrequency, FaultLine, SignalReport,
+    SimulatedSignal, SETTLE,
 };
 use crate::error::CliError;
 use crate::mat::Channel;
 use crate::matching::{CaseChoice, MatchingCase, MatchingDefaults};
-use crate::simulate::write_spectrum_csv;
+use crate::simulate::{write_spectrum_csv, PassFrequencies};
 
 /// The simulated side of the report: the case and what its signal shows.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -68,14 +67,9 @@ pub struct CwruReport {
     pub band_hz: Option<[f64; 2]>,
     /// Shaft frequency \[Hz\].
     pub shaft_hz: f64,
-    /// BPFI with CWRU's geometry \[Hz\].
-    pub bpfi_hz: f64,
-    /// BPFO \[Hz\].
-    pub bpfo_hz: f64,
-    /// FTF \[Hz\].
-    pub ftf_hz: f64,
-    /// BSF \[Hz\].
-    pub bsf_hz: f64,
+    /// BPFI, BPFO, FTF, BSF with CWRU's geometry.
+    #[serde(flatten)]
+    pub pass_frequencies: PassFrequencies,
     /// The fault frequency of the record's fault code (None: healthy).
     pub fault_frequency: Option<FaultFrequency>,
     /// The measured signal's strongest envelope line in 100–600 Hz \[Hz\].
@@ -197,14 +191,9 @@ pub struct CaseReport {
     pub fault_code: String,
     /// Shaft frequency \[Hz\].
     pub shaft_hz: f64,
-    /// BPFI, BPFO, FTF, BSF with CWRU's geometry \[Hz\].
-    pub bpfi_hz: f64,
-    /// BPFO \[Hz\].
-    pub bpfo_hz: f64,
-    /// FTF \[Hz\].
-    pub ftf_hz: f64,
-    /// BSF \[Hz\].
-    pub bsf_hz: f64,
+    /// BPFI, BPFO, FTF, BSF with CWRU's geometry.
+    #[serde(flatten)]
+    pub pass_frequencies: PassFrequencies,
     /// The fault frequency (None: healthy).
     pub fault_frequency: Option<FaultFrequency>,
     /// What the simulated signal shows, in g.
@@ -244,30 +233,26 @@ pub fn simulate_case(
         sample_rate,
         &mut warnings,
     )?;
-    let f = characteristic_frequencies(&case.spec.params, case.spec.inputs.shaft_speed);
-    let signal = simulate_sensor_g(&case.spec)?;
-    let (simulated, envelope) = analyse(&signal, sample_rate, None, &f)?;
+    let simulated = SimulatedSignal::of(&case, None)?;
+    let f = simulated.frequencies;
     std::fs::create_dir_all(out).map_err(|e| CliError::io(out, e))?;
     write_spectrum_csv(
         &out.join("envelope.csv"),
-        &[("envelope_amplitude_g", &envelope)],
+        &[("envelope_amplitude_g", &simulated.envelope)],
     )?;
     let csv = out.join("signal.csv");
     let mut text = String::from("time,sensor_acceleration_g\n");
-    for (k, v) in signal.iter().enumerate() {
+    for (k, v) in simulated.signal_g.iter().enumerate() {
         text.push_str(&format!("{:e},{v:e}\n", case.spec.sample_time(k)));
     }
     std::fs::write(&csv, text).map_err(|e| CliError::io(&csv, e))?;
     let report = CaseReport {
         fault_code: case.fault.to_string(),
         shaft_hz: f.shaft,
-        bpfi_hz: f.bpfi,
-        bpfo_hz: f.bpfo,
-        ftf_hz: f.ftf,
-        bsf_hz: f.bsf,
+        pass_frequencies: (&f).into(),
         fault_frequency: fault_frequency(case.fault, &f),
-        simulated,
-        envelope_resolution_hz: envelope.frequency_step,
+        simulated: simulated.report,
+        envelope_resolution_hz: simulated.envelope.frequency_step,
         case,
     };
     let path = out.join("report.json");

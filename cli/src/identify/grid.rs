@@ -2,14 +2,13 @@
 
 use std::path::PathBuf;
 
-use bearing::model::{characteristic_frequencies, HousingParams};
+use bearing::model::HousingParams;
 use bearing::signal::Spectrum;
 use serde::Serialize;
 
-use super::ANALYSIS_RATE;
+use super::{file_name, ANALYSIS_RATE};
 use crate::cwru::{
-    analyse, criteria, fault_frequency, simulate_sensor_g, Criteria, FaultFrequency, SignalReport,
-    SETTLE,
+    criteria, fault_frequency, Criteria, FaultFrequency, SignalReport, SimulatedSignal, SETTLE,
 };
 use crate::error::CliError;
 use crate::matching::{eccentricity_for, CaseChoice, LoadRule, MatchingCase, MatchingDefaults};
@@ -181,20 +180,14 @@ pub fn evaluate(
                 ANALYSIS_RATE,
                 &mut warnings,
             )?;
-            let f = characteristic_frequencies(&case.spec.params, case.spec.inputs.shaft_speed);
-            let simulated = simulate_sensor_g(&case.spec)?;
-            let (simulated, envelope) = analyse(&simulated, ANALYSIS_RATE, None, &f)?;
-            let fault = fault_frequency(case.fault, &f);
-            let sidebands = race_sidebands(&envelope, fault.as_ref(), f.shaft.abs());
+            let simulated = SimulatedSignal::of(&case, None)?;
+            let f = &simulated.frequencies;
+            let fault = fault_frequency(case.fault, f);
+            let sidebands = race_sidebands(&simulated.envelope, fault.as_ref(), f.shaft.abs());
             Ok(RecordFit {
                 sidebands_db: t.sidebands_db.zip(sidebands),
-                file: t
-                    .file
-                    .file_name()
-                    .unwrap_or_default()
-                    .to_string_lossy()
-                    .into_owned(),
-                criteria: criteria(fault.as_ref(), &t.measured, &simulated),
+                file: file_name(&t.file),
+                criteria: criteria(fault.as_ref(), &t.measured, &simulated.report),
             })
         })
         .collect()

@@ -52,6 +52,14 @@ pub struct MeasuredRecord {
     pub samples: Vec<f64>,
 }
 
+/// The file name of a record's path, as the reports name the record.
+pub fn file_name(path: &Path) -> String {
+    path.file_name()
+        .unwrap_or_default()
+        .to_string_lossy()
+        .into_owned()
+}
+
 /// The sample rate a CWRU file name states (`48k` or `12k`; 12 kHz when it says neither).
 pub fn rate_from_file_name(path: &Path) -> f64 {
     let name = path
@@ -123,12 +131,7 @@ pub fn spectral_features(record: &MeasuredRecord) -> Result<SpectralFeatures, Cl
             problem: "too short for a PSD up to 5.5 kHz".into(),
         })?;
     Ok(SpectralFeatures {
-        file: record
-            .file
-            .file_name()
-            .unwrap_or_default()
-            .to_string_lossy()
-            .into_owned(),
+        file: file_name(&record.file),
         fault: record.fault.to_string(),
         statistics: Statistics::of(&record.samples)?,
         power_2_to_4_khz: band_power(&psd, 2000.0, 4000.0) / total,

@@ -5,7 +5,7 @@ use bearing::model::{characteristic_frequencies, rpm_to_rad_per_s};
 use bearing::signal::Spectrum;
 use serde::Serialize;
 
-use super::{MeasuredRecord, ANALYSIS_RATE};
+use super::{file_name, MeasuredRecord, ANALYSIS_RATE};
 use crate::cwru::{simulate_sensor_g, SETTLE};
 use crate::error::CliError;
 use crate::matching::{
@@ -116,12 +116,7 @@ pub fn fit_slip(
         .min_by(|a, b| (a.1 - measured).abs().total_cmp(&(b.1 - measured).abs()))
         .map_or(defaults.slip, |p| p.0);
     Ok(Some(SlipFit {
-        file: record
-            .file
-            .file_name()
-            .unwrap_or_default()
-            .to_string_lossy()
-            .into_owned(),
+        file: file_name(&record.file),
         measured,
         simulated,
         slip,
