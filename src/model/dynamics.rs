@@ -5,6 +5,7 @@
 use std::f64::consts::TAU;
 
 use nalgebra::Matrix2;
+use wide::f64x2;
 
 use super::defect::DefectGeometry;
 use super::kinematics::diameter_ratio;
@@ -23,10 +24,13 @@ pub struct BearingModel {
     params: BearingParams,
     /// Effective ball stiffness K \[N/m^1.5\].
     stiffness: f64,
-    /// cos/sin of 2π(i−1)/Z: ball directions relative to ball 1, rotated per evaluation
-    /// instead of calling sin/cos per ball.
-    offset_cos: [f64; MAX_BALLS],
-    offset_sin: [f64; MAX_BALLS],
+    /// (cos, sin) of 2π(i−1)/Z, zero past Z: ball directions relative to ball 1, rotated per
+    /// evaluation instead of calling sin/cos per ball.
+    direction: [f64x2; MAX_BALLS],
+    /// The cosines of `direction` of balls (2j, 2j + 1) as one vector, for two balls at once.
+    pair_cos: [f64x2; MAX_BALLS / 2],
+    /// The sines, as `pair_cos`.
+    pair_sin: [f64x2; MAX_BALLS / 2],
     /// 2π(i−1)/Z \[rad\].
     offset_angle: [f64; MAX_BALLS],
     /// Balls per radian, Z/2π \[1/rad\].
@@ -104,11 +108,15 @@ impl BearingModel {
             offset_cos[i] = c;
             offset_sin[i] = s;
         }
+        let pair = |values: &[f64; MAX_BALLS]| {
+            std::array::from_fn(|j| f64x2::new([values[2 * j], values[2 * j + 1]]))
+        };
         let mut model = Self {
             params,
             stiffness,
-            offset_cos,
-            offset_sin,
+            direction: std::array::from_fn(|i| f64x2::new([offset_cos[i], offset_sin[i]])),
+            pair_cos: pair(&offset_cos),
+            pair_sin: pair(&offset_sin),
             offset_angle,
             balls_per_radian: 1.0 / pitch,
             defect_candidates: 0,
@@ -326,10 +334,11 @@ impl BearingModel {
         let healthy = self.defect.is_healthy();
         let z = p.ball_count as usize;
         for i in 0..z {
+            let [oc, os] = self.direction[i].to_array();
             let (c, s, h) = match slip {
                 None => (
-                    cb * self.offset_cos[i] - sb * self.offset_sin[i],
-                    sb * self.offset_cos[i] + cb * self.offset_sin[i],
+                    cb * oc - sb * os,
+                    sb * oc + cb * os,
                     if healthy {
                         0.0
                     } else {
@@ -400,17 +409,27 @@ impl BearingModel {
     pub fn contact_force(&self, o: &Orientation, x: f64, y: f64) -> [f64; 2] {
         let (k, clearance) = (self.stiffness, self.params.radial_clearance);
         let (along, across) = to_cage_frame(o, x, y);
-        let z = self.params.ball_count as usize;
-        let (mut f_along, mut f_across) = (0.0, 0.0);
-        for (oc, os) in self.offset_cos[..z].iter().zip(&self.offset_sin[..z]) {
-            let raw = along * oc + across * os - clearance;
-            let overlap = if raw > 0.0 { raw } else { 0.0 };
-            let q = k * overlap * overlap.sqrt();
-            f_along += q * oc;
-            f_across += q * os;
+        let pairs = (self.params.ball_count as usize).div_ceil(2);
+        let (along2, across2) = (f64x2::splat(along), f64x2::splat(across));
+        let (k2, clearance2) = (f64x2::splat(k), f64x2::splat(clearance));
+        let mut sum = f64x2::ZERO;
+        for ((oc, os), directions) in self.pair_cos[..pairs]
+            .iter()
+            .zip(&self.pair_sin[..pairs])
+            .zip(self.direction.chunks_exact(2))
+        {
+            // Two balls' loads at once, then summed ball by ball (along and across in the two
+            // lanes) in ball order, as the scalar sum: the same rounding, the same bits. A
+            // padded ball past Z has direction (0, 0) and load 0, and adds an exact +0.0.
+            // fast_max(raw, 0) is `if raw > 0 { raw } else { 0 }`, NaN included.
+            let overlap = (along2 * *oc + across2 * *os - clearance2).fast_max(f64x2::ZERO);
+            let q = (k2 * overlap * overlap.sqrt()).to_array();
+            sum += f64x2::splat(q[0]) * directions[0];
+            sum += f64x2::splat(q[1]) * directions[1];
         }
+        let [mut f_along, mut f_across] = sum.to_array();
         self.for_each_defect_ball(o, |i, h| {
-            let (oc, os) = (self.offset_cos[i], self.offset_sin[i]);
+            let [oc, os] = self.direction[i].to_array();
             let healthy = (along * oc + across * os - clearance).max(0.0);
             let faulty = (healthy - h).max(0.0);
             let dq = k * (faulty * faulty.sqrt() - healthy * healthy.sqrt());
