@@ -18,6 +18,10 @@ use super::{BearingParams, Inputs, ModelError};
 
 const MAX_BALLS: usize = BALL_COUNT_RANGE.1 as usize;
 
+/// Angle \[rad\] past the defect's far edge beyond which a ball is surely outside it: far above
+/// the rounding of Δ_i (about 1e-15 rad).
+const PAST_DEFECT_MARGIN: f64 = 1e-12;
+
 /// The bearing's derived constants: stiffness, ball directions, defect geometry.
 #[derive(Clone, Debug)]
 pub struct BearingModel {
@@ -384,7 +388,13 @@ impl BearingModel {
                 return;
             }
         };
-        let nearest = ((o.defect_delta * self.balls_per_radian) as usize).min(z - 1);
+        // Δ_1/pitch < Z: through u32, a cheaper conversion than to usize, with the same value.
+        let nearest = ((o.defect_delta * self.balls_per_radian) as u32 as usize).min(z - 1);
+        // Every candidate's Δ is the nearest ball's plus a whole number of pitches (to rounding,
+        // far below the margin): when the nearest is past the defect's far edge, so are all.
+        if o.defect_delta - self.offset_angle[nearest] > self.defect.angle + PAST_DEFECT_MARGIN {
+            return;
+        }
         for j in 0..self.defect_candidates {
             let i = if j <= nearest {
                 nearest - j
@@ -397,7 +407,7 @@ impl BearingModel {
             }
             let h = self.defect.excitation(delta);
             if h > 0.0 {
-                f(if mirrored { (z - i) % z } else { i }, h);
+                f(if mirrored && i > 0 { z - i } else { i }, h);
             }
         }
     }
@@ -553,9 +563,14 @@ mod tests {
 
     #[test]
     fn fast_contact_force_matches_the_per_ball_sum() {
-        for (z, width) in [(9, 0.1778e-3), (9, 5e-3), (64, 7.9e-3), (3, 2e-3)] {
+        let locations = [DefectLocation::InnerRace, DefectLocation::OuterRace];
+        for (z, width, location) in [(9, 0.1778e-3), (9, 5e-3), (64, 7.9e-3), (3, 2e-3)]
+            .into_iter()
+            .flat_map(|(z, w)| locations.map(|l| (z, w, l)))
+        {
             let p = BearingParams {
                 ball_count: z,
+                defect_location: location,
                 ..Default::default()
             };
             let m = BearingModel::new(p, width).unwrap();
