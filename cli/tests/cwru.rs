@@ -5,6 +5,7 @@
 mod common;
 
 use std::path::Path;
+use std::process::Output;
 
 use common::*;
 
@@ -58,18 +59,26 @@ fn case(name: &str, code: &str, extra: &[&str]) -> (serde_json::Value, Vec<(f64,
     )
 }
 
+/// `bearing cwru RECORD` with `extra` options, writing to `out`, simulating `seconds`; returns
+/// its report and the process output.
+fn cwru(record: &Path, out: &Path, seconds: &str, extra: &[&str]) -> (serde_json::Value, Output) {
+    let mut args = vec![
+        "cwru",
+        s(record),
+        "--out",
+        s(out),
+        "--simulated-duration",
+        seconds,
+    ];
+    args.extend_from_slice(extra);
+    let output = ok(&args);
+    (read_json(&out.join("report.json")), output)
+}
+
 #[test]
 fn cwru_inner_race_file_105_gives_161_7_hz_and_inner_race() {
     let dir = scratch("cwru105");
-    ok(&[
-        "cwru",
-        s(&data("105_IR007_0hp_DE12k.mat")),
-        "--out",
-        s(&dir),
-        "--simulated-duration",
-        "0.25",
-    ]);
-    let report = read_json(&dir.join("report.json"));
+    let (report, _) = cwru(&data("105_IR007_0hp_DE12k.mat"), &dir, "0.25", &[]);
     assert_eq!(report["rpm"].as_f64(), Some(1797.0));
     assert_eq!(report["sample_rate"].as_f64(), Some(12_000.0));
     assert_eq!(report["fault_code"], "IR007");
@@ -121,17 +130,8 @@ fn cwru_inner_race_file_105_gives_161_7_hz_and_inner_race() {
 
     // the rule is not fitted to the drive-end channel: the fan-end accelerometer agrees
     let fan_end = dir.join("fe");
-    ok(&[
-        "cwru",
-        s(&data("105_IR007_0hp_DE12k.mat")),
-        "--channel",
-        "FE",
-        "--out",
-        s(&fan_end),
-        "--simulated-duration",
-        "0.1",
-    ]);
-    let report = read_json(&fan_end.join("report.json"));
+    let record = data("105_IR007_0hp_DE12k.mat");
+    let (report, _) = cwru(&record, &fan_end, "0.1", &["--channel", "FE"]);
     assert_eq!(report["variable"], "X105_FE_time");
     assert_eq!(report["diagnosis"], "inner race");
 }
@@ -139,15 +139,7 @@ fn cwru_inner_race_file_105_gives_161_7_hz_and_inner_race() {
 #[test]
 fn cwru_healthy_file_97_is_read_at_48_khz_from_its_name_and_gives_none() {
     let dir = scratch("cwru97");
-    ok(&[
-        "cwru",
-        s(&data("097_normal_0hp_48k.mat")),
-        "--out",
-        s(&dir),
-        "--simulated-duration",
-        "0.25",
-    ]);
-    let report = read_json(&dir.join("report.json"));
+    let (report, _) = cwru(&data("097_normal_0hp_48k.mat"), &dir, "0.25", &[]);
     assert_eq!(report["diagnosis"], "none");
     assert_eq!(report["fault_code"], "normal");
     assert!(report["fault_frequency"].is_null());
@@ -186,15 +178,7 @@ fn the_matching_cases_meet_the_criteria_on_the_shared_records() {
         ),
     ] {
         let dir = scratch(&format!("criteria-{code}"));
-        ok(&[
-            "cwru",
-            s(&data(file)),
-            "--out",
-            s(&dir),
-            "--simulated-duration",
-            "1",
-        ]);
-        let report = read_json(&dir.join("report.json"));
+        let (report, _) = cwru(&data(file), &dir, "1", &[]);
         assert_eq!(report["fault_code"], code);
         assert_eq!(report["fault_frequency"]["name"], fault_frequency);
         let c = &report["criteria"];
@@ -256,20 +240,12 @@ fn fault_codes_loads_and_speeds_come_from_the_name_with_clear_errors() {
     // a record without RPM (CWRU's 028 ones) takes the nominal speed of its motor load
     let no_rpm = dir.join("204_IR028_2hp_DE12k.mat");
     write_mat(&no_rpm, &[("X204_DE_time", &signal)]);
-    let out = ok(&[
-        "cwru",
-        s(&no_rpm),
-        "--out",
-        s(&dir.join("no-rpm")),
-        "--simulated-duration",
-        "0.05",
-    ]);
+    let (report, out) = cwru(&no_rpm, &dir.join("no-rpm"), "0.05", &[]);
     let stderr = String::from_utf8_lossy(&out.stderr);
     assert!(
         stderr.contains("warning") && stderr.contains("1750"),
         "{stderr}"
     );
-    let report = read_json(&dir.join("no-rpm/report.json"));
     assert_eq!(report["rpm"].as_f64(), Some(1750.0));
     assert_eq!(
         report["simulated"]["case"]["rpm_source"],
@@ -285,9 +261,7 @@ fn fault_codes_loads_and_speeds_come_from_the_name_with_clear_errors() {
     assert!(report["simulated"]["load_n"].as_f64().unwrap() > zero_hp);
 
     // every part of the case can be overridden
-    ok(&[
-        "cwru",
-        s(&no_rpm),
+    let overrides = [
         "--fault",
         "OR014@3",
         "--position",
@@ -300,12 +274,8 @@ fn fault_codes_loads_and_speeds_come_from_the_name_with_clear_errors() {
         "250",
         "--rpm",
         "1600",
-        "--out",
-        s(&dir.join("overridden")),
-        "--simulated-duration",
-        "0.05",
-    ]);
-    let report = read_json(&dir.join("overridden/report.json"));
+    ];
+    let (report, _) = cwru(&no_rpm, &dir.join("overridden"), "0.05", &overrides);
     assert_eq!(report["fault_code"], "OR014@12");
     assert_eq!(report["rpm"].as_f64(), Some(1600.0));
     assert_eq!(report["simulated"]["load_n"].as_f64(), Some(250.0));

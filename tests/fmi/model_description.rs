@@ -150,15 +150,16 @@ fn the_guid_is_the_hash_of_the_xml() {
         .take(16)
         .map(|b| format!("{b:02x}"))
         .collect();
-    let expected = format!(
-        "{{{}-{}-{}-{}-{}}}",
-        &hex[0..8],
-        &hex[8..12],
-        &hex[12..16],
-        &hex[16..20],
-        &hex[20..32]
-    );
-    assert_eq!(GUID, expected);
+    // {8-4-4-4-12} hex digits: the first 16 bytes of the hash.
+    let groups: Vec<&str> = GUID
+        .strip_prefix('{')
+        .and_then(|g| g.strip_suffix('}'))
+        .expect("braces")
+        .split('-')
+        .collect();
+    let lengths: Vec<usize> = groups.iter().map(|g| g.len()).collect();
+    assert_eq!(lengths, [8, 4, 4, 4, 12], "{GUID}");
+    assert_eq!(groups.concat(), hex, "{GUID}");
 }
 
 #[test]

@@ -14,6 +14,8 @@ use bearing::model::{
     Simulation, SimulationSettings, SolverKind,
 };
 
+use crate::{start, with_each_solver};
+
 const INCH: f64 = 25.4e-3;
 
 /// The housing of MODEL.md 13.6 case E3.
@@ -48,7 +50,7 @@ fn simulate(
     duration: f64,
     rate: f64,
 ) -> Vec<Outputs> {
-    let mut sim = Simulation::new(params, inputs, settings, 0.0).expect("valid case");
+    let mut sim = start(params, inputs, settings);
     let n = (duration * rate).round() as usize;
     run_sampled(&mut sim, 1.0 / rate, n, |_| inputs).expect("run")
 }
@@ -173,26 +175,25 @@ fn event_count(params: BearingParams, inputs: Inputs, duration: f64) -> usize {
 fn every_ball_passing_an_outer_race_defect_and_both_races_of_a_ball_defect_are_events() {
     let i = Inputs::default();
     let f = characteristic_frequencies(&BearingParams::default(), i.shaft_speed);
-    let outer = BearingParams {
-        defect_location: DefectLocation::OuterRace,
+    let defect_on = |defect_location| BearingParams {
+        defect_location,
         ..Default::default()
     };
+    let (outer, ball) = (
+        defect_on(DefectLocation::OuterRace),
+        defect_on(DefectLocation::Ball),
+    );
+    let per_second = |params, inputs| event_count(params, inputs, 1.0) as f64;
     // One entry and one exit per ball pass: 2 BPFO per second.
-    let n = event_count(outer, i, 1.0) as f64;
+    let n = per_second(outer, i);
     assert!((n - 2.0 * f.bpfo).abs() <= 2.0, "{n} vs 2 x {}", f.bpfo);
     // Reverse rotation passes as often.
-    let back = Inputs {
-        shaft_speed: -i.shaft_speed,
-        ..i
-    };
-    let n_back = event_count(outer, back, 1.0) as f64;
+    let mut back = i;
+    back.shaft_speed = -i.shaft_speed;
+    let n_back = per_second(outer, back);
     assert!((n_back - 2.0 * f.bpfo).abs() <= 2.0, "{n_back}");
     // A ball defect meets a race twice per spin: entries and exits at 2 x 2 BSF.
-    let ball = BearingParams {
-        defect_location: DefectLocation::Ball,
-        ..Default::default()
-    };
-    let n = event_count(ball, i, 1.0) as f64;
+    let n = per_second(ball, i);
     assert!((n - 4.0 * f.bsf).abs() <= 2.0, "{n} vs 4 x {}", f.bsf);
     // Healthy: none.
     let healthy = Inputs {
@@ -316,16 +317,12 @@ fn equal_seeds_give_bit_identical_runs_and_different_seeds_differ() {
 
 #[test]
 fn a_snapshot_taken_mid_run_continues_bit_identically() {
-    for solver in [SolverKind::Adaptive, SolverKind::Newmark] {
-        let settings = SimulationSettings {
-            solver,
-            ..SimulationSettings::default()
-        };
+    for settings in with_each_solver(SimulationSettings::default()) {
         let i = Inputs::default();
         let dt = 1.0 / CWRU_SAMPLE_RATE;
-        let mut sim = Simulation::new(everything_on(9), i, settings, 0.0).unwrap();
+        let mut sim = start(everything_on(9), i, settings);
         // Past a knot (one cage revolution is 0.084 s) when adaptive; Newmark-β is slower.
-        let (before, after) = match solver {
+        let (before, after) = match settings.solver {
             SolverKind::Adaptive => (1100, 300),
             SolverKind::Newmark => (40, 20),
         };
@@ -337,20 +334,18 @@ fn a_snapshot_taken_mid_run_continues_bit_identically() {
         assert_eq!(bits(&[sim.outputs()]), bits(&[restored.outputs()]));
         let a = run_sampled(&mut sim, dt, after, |_| i).unwrap();
         let b = run_sampled(&mut restored, dt, after, |_| i).unwrap();
-        assert_eq!(bits(&a), bits(&b), "{solver:?}");
+        assert_eq!(bits(&a), bits(&b), "{:?}", settings.solver);
         assert_eq!(sim.solver_stats(), restored.solver_stats());
     }
 }
 
 #[test]
 fn a_snapshot_whose_state_does_not_match_its_housing_parameter_is_refused() {
-    let mut sim = Simulation::new(
+    let mut sim = start(
         everything_on(1),
         Inputs::default(),
         SimulationSettings::default(),
-        0.0,
-    )
-    .unwrap();
+    );
     sim.advance_to(1e-3).unwrap();
     let mut s = sim.snapshot();
     s.params.housing.enabled = false;
@@ -358,25 +353,44 @@ fn a_snapshot_whose_state_does_not_match_its_housing_parameter_is_refused() {
     assert_eq!(err.field(), "housing", "{err}");
 }
 
-/// Instants at which the defect excitation turns on: each is a ball entering the defect.
-fn entries(run: &[Outputs], dt: f64) -> Vec<f64> {
-    run.windows(2)
-        .enumerate()
-        .filter(|(_, w)| w[0].defect_excitation == 0.0 && w[1].defect_excitation > 0.0)
-        .map(|(k, _)| (k + 1) as f64 * dt)
-        .collect()
+/// 48 kHz: fine enough to time each ball's entry into the defect.
+const PASS_RATE: f64 = 48_000.0;
+
+/// The defect passes of one run.
+struct Passes {
+    /// The outputs at [`PASS_RATE`].
+    run: Vec<Outputs>,
+    /// Instants at which the defect excitation turns on: each is a ball entering the defect [s].
+    times: Vec<f64>,
+    /// The mean and the standard deviation of the intervals between them [s].
+    mean: f64,
+    spread: f64,
 }
 
-fn intervals(times: &[f64]) -> (f64, f64) {
+/// `params` at the default inputs and settings over `duration` seconds.
+fn passes(params: BearingParams, duration: f64) -> Passes {
+    let settings = SimulationSettings::default();
+    let run = simulate(params, Inputs::default(), settings, duration, PASS_RATE);
+    let times: Vec<f64> = run
+        .windows(2)
+        .enumerate()
+        .filter(|(_, w)| w[0].defect_excitation == 0.0 && w[1].defect_excitation > 0.0)
+        .map(|(k, _)| (k + 1) as f64 * (1.0 / PASS_RATE))
+        .collect();
     let d: Vec<f64> = times.windows(2).map(|w| w[1] - w[0]).collect();
     let mean = d.iter().sum::<f64>() / d.len() as f64;
     let var = d.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / d.len() as f64;
-    (mean, var.sqrt())
+    Passes {
+        run,
+        times,
+        mean,
+        spread: var.sqrt(),
+    }
 }
 
 #[test]
 fn outer_race_passes_come_at_bpfo_and_each_rings_the_sensor() {
-    let rate = 48_000.0;
+    let rate = PASS_RATE;
     let i = Inputs::default();
     let params = BearingParams {
         defect_location: DefectLocation::OuterRace,
@@ -384,9 +398,12 @@ fn outer_race_passes_come_at_bpfo_and_each_rings_the_sensor() {
         ..BearingParams::default()
     };
     let f = characteristic_frequencies(&params, i.shaft_speed);
-    let run = simulate(params, i, SimulationSettings::default(), 0.5, rate);
-    let times = entries(&run, 1.0 / rate);
-    let (mean, spread) = intervals(&times);
+    let Passes {
+        run,
+        times,
+        mean,
+        spread,
+    } = passes(params, 0.5);
     assert!(
         (mean * f.bpfo - 1.0).abs() < 2e-3,
         "mean interval {mean} s, 1/BPFO = {}",
@@ -423,16 +440,12 @@ fn outer_race_passes_come_at_bpfo_and_each_rings_the_sensor() {
 
 #[test]
 fn a_ball_defect_meets_the_races_at_twice_bsf() {
-    let rate = 48_000.0;
-    let i = Inputs::default();
     let params = BearingParams {
         defect_location: DefectLocation::Ball,
         ..BearingParams::default()
     };
-    let f = characteristic_frequencies(&params, i.shaft_speed);
-    let run = simulate(params, i, SimulationSettings::default(), 0.3, rate);
-    let times = entries(&run, 1.0 / rate);
-    let (mean, _) = intervals(&times);
+    let f = characteristic_frequencies(&params, Inputs::default().shaft_speed);
+    let mean = passes(params, 0.3).mean;
     assert!(
         (mean * 2.0 * f.bsf - 1.0).abs() < 2e-3,
         "mean interval {mean} s, 1/(2 BSF) = {}",
@@ -444,8 +457,6 @@ fn a_ball_defect_meets_the_races_at_twice_bsf() {
 /// between two balls passing a fixed point varies with std √2 · slip × the mean interval.
 #[test]
 fn with_slip_the_pass_intervals_jitter_by_the_slip_and_the_mean_stays_at_bpfo() {
-    let rate = 48_000.0;
-    let i = Inputs::default();
     let slip = 0.02;
     let params = BearingParams {
         defect_location: DefectLocation::OuterRace,
@@ -453,10 +464,13 @@ fn with_slip_the_pass_intervals_jitter_by_the_slip_and_the_mean_stays_at_bpfo() 
         seed: 2024,
         ..BearingParams::default()
     };
-    let f = characteristic_frequencies(&params, i.shaft_speed);
-    let run = simulate(params, i, SimulationSettings::default(), 2.0, rate);
-    let times = entries(&run, 1.0 / rate);
-    let (mean, spread) = intervals(&times);
+    let f = characteristic_frequencies(&params, Inputs::default().shaft_speed);
+    let Passes {
+        times,
+        mean,
+        spread,
+        ..
+    } = passes(params, 2.0);
     let jitter = spread / mean;
     println!(
         "slip {slip}: {} passes, mean interval x BPFO = {:.5}, jitter {jitter:.4} (sqrt 2 x slip = {:.4})",
@@ -541,35 +555,21 @@ fn with_the_housing_the_start_is_static_and_the_pedestal_carries_the_load() {
         housing: h,
         ..BearingParams::default()
     };
-    let sim = Simulation::new(params, i, SimulationSettings::default(), 0.0).unwrap();
-    let o = sim.outputs();
+    let o = start(params, i, SimulationSettings::default()).outputs();
     assert!((o.housing_x - 400.0 / h.stiffness).abs() < 1e-18);
     assert!((o.housing_y + 100.0 / h.stiffness).abs() < 1e-18);
     assert_eq!(o.sensor_acceleration, 0.0);
     // The contacts see the ring relative to the pedestal: the paper's equilibrium, shifted.
-    let rigid = Simulation::new(
-        BearingParams::default(),
-        i,
-        SimulationSettings::default(),
-        0.0,
-    )
-    .unwrap()
-    .outputs();
+    let rigid = start(BearingParams::default(), i, SimulationSettings::default()).outputs();
     assert!((o.x - o.housing_x - rigid.x).abs() < 1e-15);
     assert!((o.y - o.housing_y - rigid.y).abs() < 1e-15);
     assert!((o.contact_force_x - 400.0).abs() < 1e-6);
     // Zero start: the ring at the pedestal.
-    let zero = Simulation::new(
-        params,
-        i,
-        SimulationSettings {
-            start_at_equilibrium: false,
-            ..SimulationSettings::default()
-        },
-        0.0,
-    )
-    .unwrap()
-    .outputs();
+    let zero_start = SimulationSettings {
+        start_at_equilibrium: false,
+        ..SimulationSettings::default()
+    };
+    let zero = start(params, i, zero_start).outputs();
     assert_eq!((zero.x, zero.y), (zero.housing_x, zero.housing_y));
 }
 
@@ -580,7 +580,7 @@ fn every_option_runs_backwards_and_with_newmark() {
         DefectLocation::OuterRace,
         DefectLocation::Ball,
     ] {
-        for solver in [SolverKind::Adaptive, SolverKind::Newmark] {
+        for settings in with_each_solver(SimulationSettings::default()) {
             let params = BearingParams {
                 defect_location: location,
                 ..everything_on(4)
@@ -590,15 +590,12 @@ fn every_option_runs_backwards_and_with_newmark() {
                 defect_width: 1e-3,
                 ..Inputs::default()
             };
-            let settings = SimulationSettings {
-                solver,
-                ..SimulationSettings::default()
-            };
             let run = simulate(params, i, settings, 0.01, CWRU_SAMPLE_RATE);
             assert!(
                 run.iter()
                     .all(|o| o.sensor_acceleration.is_finite() && o.ax.is_finite()),
-                "{location:?} {solver:?}"
+                "{location:?} {:?}",
+                settings.solver
             );
             assert!(run.last().unwrap().cage_angle < 0.0);
         }

@@ -3,25 +3,17 @@
 use bearing::model::cases::{cases, run_sampled, CWRU_SAMPLE_RATE};
 use bearing::model::{
     rpm_to_rad_per_s, BearingParams, Inputs, ModelError, Simulation, SimulationError,
-    SimulationSettings, SolverKind,
+    SimulationSettings,
 };
 use proptest::prelude::*;
 
-const DT: f64 = 1.0 / CWRU_SAMPLE_RATE;
+use crate::{start, start_default, with_each_solver};
 
-fn default_sim() -> Simulation {
-    Simulation::new(
-        BearingParams::default(),
-        Inputs::default(),
-        SimulationSettings::default(),
-        0.0,
-    )
-    .unwrap()
-}
+const DT: f64 = 1.0 / CWRU_SAMPLE_RATE;
 
 #[test]
 fn equilibrium_start_at_the_defaults() {
-    let sim = default_sim();
+    let sim = start_default();
     let o = sim.outputs();
     assert!((o.x - 2.9021e-5).abs() < 5e-10, "x = {:e}", o.x);
     assert!(o.y.abs() < 1e-12);
@@ -35,16 +27,11 @@ fn equilibrium_start_at_the_defaults() {
 
 #[test]
 fn zero_start_falls_through_the_clearance() {
-    let mut sim = Simulation::new(
-        BearingParams::default(),
-        Inputs::default(),
-        SimulationSettings {
-            start_at_equilibrium: false,
-            ..Default::default()
-        },
-        0.0,
-    )
-    .unwrap();
+    let zero_start = SimulationSettings {
+        start_at_equilibrium: false,
+        ..Default::default()
+    };
+    let mut sim = start(BearingParams::default(), Inputs::default(), zero_start);
     let o = sim.outputs();
     assert_eq!((o.x, o.y, o.loaded_balls), (0.0, 0.0, 0));
     assert!(
@@ -61,7 +48,7 @@ fn zero_start_falls_through_the_clearance() {
 
 #[test]
 fn time_lands_exactly_and_angles_follow_a_changing_speed() {
-    let mut sim = default_sim();
+    let mut sim = start_default();
     let mut expected_shaft = 0.0;
     for k in 0..200 {
         let rpm = 1000.0 + 10.0 * k as f64;
@@ -84,27 +71,22 @@ fn time_lands_exactly_and_angles_follow_a_changing_speed() {
 
 #[test]
 fn snapshot_restores_and_continues_bit_identically() {
-    for solver in [SolverKind::Adaptive, SolverKind::Newmark] {
-        let settings = SimulationSettings {
-            solver,
-            ..Default::default()
-        };
-        let mut sim =
-            Simulation::new(BearingParams::default(), Inputs::default(), settings, 0.0).unwrap();
+    for settings in with_each_solver(SimulationSettings::default()) {
+        let mut sim = start(BearingParams::default(), Inputs::default(), settings);
         run_sampled(&mut sim, DT, 120, |_| Inputs::default()).unwrap();
         let bytes = postcard::to_stdvec(&sim.snapshot()).unwrap();
         let a = run_sampled(&mut sim, DT, 120, |_| Inputs::default()).unwrap();
         let snapshot = postcard::from_bytes(&bytes).unwrap();
         let mut restored = Simulation::from_snapshot(snapshot).unwrap();
         let b = run_sampled(&mut restored, DT, 120, |_| Inputs::default()).unwrap();
-        assert_eq!(a, b, "{solver:?}");
+        assert_eq!(a, b, "{:?}", settings.solver);
         assert_eq!(sim.solver_stats(), restored.solver_stats());
     }
 }
 
 #[test]
 fn invalid_inputs_are_refused_and_change_nothing() {
-    let mut sim = default_sim();
+    let mut sim = start_default();
     sim.advance_to(0.001).unwrap();
     let before = sim.snapshot();
     for bad in [
@@ -135,16 +117,11 @@ fn invalid_inputs_are_refused_and_change_nothing() {
 
 #[test]
 fn step_cap_stops_at_the_last_good_point() {
-    let mut sim = Simulation::new(
-        BearingParams::default(),
-        Inputs::default(),
-        SimulationSettings {
-            max_steps_per_advance: 50,
-            ..Default::default()
-        },
-        0.0,
-    )
-    .unwrap();
+    let capped = SimulationSettings {
+        max_steps_per_advance: 50,
+        ..Default::default()
+    };
+    let mut sim = start(BearingParams::default(), Inputs::default(), capped);
     let err = sim.advance_to(0.1).unwrap_err();
     let reached = err.time_reached();
     assert!(reached > 0.0 && reached < 0.1, "{err}");
@@ -159,45 +136,20 @@ fn step_cap_stops_at_the_last_good_point() {
 #[test]
 fn edge_conditions_run() {
     let p = BearingParams::default();
+    let edge = |name, change: fn(&mut Inputs)| {
+        let mut inputs = Inputs::default();
+        change(&mut inputs);
+        (name, inputs)
+    };
     let edge_inputs = [
-        (
-            "no load: ring floats in the clearance",
-            Inputs {
-                load_x: 0.0,
-                ..Inputs::default()
-            },
-        ),
-        (
-            "50 kN",
-            Inputs {
-                load_x: 50e3,
-                ..Inputs::default()
-            },
-        ),
-        (
-            "speed 0",
-            Inputs {
-                shaft_speed: 0.0,
-                ..Inputs::default()
-            },
-        ),
-        (
-            "reverse",
-            Inputs {
-                shaft_speed: -Inputs::default().shaft_speed,
-                ..Inputs::default()
-            },
-        ),
-        (
-            "W just below d",
-            Inputs {
-                defect_width: 7.99e-3,
-                ..Inputs::default()
-            },
-        ),
+        edge("no load: ring floats in the clearance", |i| i.load_x = 0.0),
+        edge("50 kN", |i| i.load_x = 50e3),
+        edge("speed 0", |i| i.shaft_speed = 0.0),
+        edge("reverse", |i| i.shaft_speed = -i.shaft_speed),
+        edge("W just below d", |i| i.defect_width = 7.99e-3),
     ];
     for (name, inputs) in edge_inputs {
-        let mut sim = Simulation::new(p, inputs, SimulationSettings::default(), 0.0).unwrap();
+        let mut sim = start(p, inputs, SimulationSettings::default());
         let out =
             run_sampled(&mut sim, DT, 240, |_| inputs).unwrap_or_else(|e| panic!("{name}: {e}"));
         assert!(
@@ -209,13 +161,11 @@ fn edge_conditions_run() {
         radial_clearance: 0.0,
         ..p
     };
-    let mut sim = Simulation::new(
+    let mut sim = start(
         zero_clearance,
         Inputs::default(),
         SimulationSettings::default(),
-        0.0,
-    )
-    .unwrap();
+    );
     run_sampled(&mut sim, DT, 240, |_| Inputs::default()).unwrap();
     // With zero load and zero clearance the ring sits at the centre touching all balls lightly.
     let o = sim.outputs();
@@ -230,13 +180,11 @@ fn reverse_rotation_mirrors_the_defect_passes() {
             shaft_speed: speed,
             ..Inputs::default()
         };
-        let mut sim = Simulation::new(
+        let mut sim = start(
             BearingParams::default(),
             inputs,
             SimulationSettings::default(),
-            0.0,
-        )
-        .unwrap();
+        );
         let n = 48_000;
         let out = run_sampled(&mut sim, 0.1 / n as f64, n, |_| inputs).unwrap();
         out.windows(2)
@@ -253,12 +201,11 @@ fn reverse_rotation_mirrors_the_defect_passes() {
 #[test]
 fn all_five_cases_run_with_both_solvers() {
     for case in cases() {
-        for solver in [SolverKind::Adaptive, SolverKind::Newmark] {
-            let settings = SimulationSettings {
-                solver,
-                newmark_step: 2e-6,
-                ..case.settings
-            };
+        let settings = SimulationSettings {
+            newmark_step: 2e-6,
+            ..case.settings
+        };
+        for settings in with_each_solver(settings) {
             let out = case.run(settings, CWRU_SAMPLE_RATE).unwrap();
             assert_eq!(
                 out.len(),
@@ -279,7 +226,7 @@ proptest! {
         prop_assume!(fx.hypot(fy) > 1.0);
         let params = BearingParams { radial_clearance: clearance, ..Default::default() };
         let inputs = Inputs { load_x: fx, load_y: fy, defect_width: width, ..Default::default() };
-        let sim = Simulation::new(params, inputs, SimulationSettings::default(), 0.0).unwrap();
+        let sim = start(params, inputs, SimulationSettings::default());
         let o = sim.outputs();
         let residual = (o.contact_force_x - fx).hypot(o.contact_force_y - fy);
         prop_assert!(residual < 1e-9, "residual {residual:e} N");
@@ -293,7 +240,7 @@ proptest! {
         let load = 10f64.powf(log_load);
         let params = BearingParams { ball_count: balls, ball_start_angle: ball_start, ..Default::default() };
         let inputs = Inputs { load_x: load * direction.cos(), load_y: load * direction.sin(), ..Default::default() };
-        let sim = Simulation::new(params, inputs, SimulationSettings::default(), 0.0).unwrap();
+        let sim = start(params, inputs, SimulationSettings::default());
         let o = sim.outputs();
         let residual = (o.contact_force_x - inputs.load_x).hypot(o.contact_force_y - inputs.load_y);
         prop_assert!(residual < 1e-9_f64.max(1e-14 * load), "load {load}: residual {residual:e} N");
@@ -302,7 +249,7 @@ proptest! {
     #[test]
     fn defect_excitation_never_exceeds_its_depth(t in 0.0f64..0.05, width in 0.0f64..7.9e-3) {
         let inputs = Inputs { defect_width: width, ..Default::default() };
-        let mut sim = Simulation::new(BearingParams::default(), inputs, SimulationSettings::default(), 0.0).unwrap();
+        let mut sim = start(BearingParams::default(), inputs, SimulationSettings::default());
         sim.advance_to(t).unwrap();
         let o = sim.outputs();
         prop_assert!(o.defect_excitation >= 0.0);

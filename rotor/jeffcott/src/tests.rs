@@ -12,6 +12,15 @@ fn run(rotor: &mut JeffcottRotor, t_end: f64, steps: u32) {
     }
 }
 
+/// A rotor at t = 0: the defaults, then what `change` makes of them.
+fn rotor_with(
+    change: impl FnOnce(&mut RotorParams, &mut RotorInputs, &mut RotorSettings),
+) -> JeffcottRotor {
+    let (mut params, mut inputs, mut settings) = Default::default();
+    change(&mut params, &mut inputs, &mut settings);
+    JeffcottRotor::new(params, inputs, settings, 0.0).expect("new")
+}
+
 #[test]
 fn defaults_are_the_documented_rig() {
     let p = RotorParams::default();
@@ -25,21 +34,11 @@ fn defaults_are_the_documented_rig() {
 
 #[test]
 fn at_equilibrium_without_unbalance_the_shaft_carries_the_static_load() {
-    let params = RotorParams {
-        unbalance_mass: 0.0,
-        static_load_y: -120.0,
-        ..RotorParams::default()
-    };
-    let journal = JournalMotion {
-        x: 2.9e-5,
-        y: -1e-6,
-        ..JournalMotion::default()
-    };
-    let inputs = RotorInputs {
-        journal,
-        ..RotorInputs::default()
-    };
-    let mut rotor = JeffcottRotor::new(params, inputs, RotorSettings::default(), 0.0).expect("new");
+    let mut rotor = rotor_with(|params, inputs, _| {
+        params.unbalance_mass = 0.0;
+        params.static_load_y = -120.0;
+        (inputs.journal.x, inputs.journal.y) = (2.9e-5, -1e-6);
+    });
     let o = rotor.outputs();
     assert!((o.journal_force_x - 300.0).abs() < 1e-9, "{o:?}");
     assert!((o.journal_force_y + 120.0).abs() < 1e-9, "{o:?}");
@@ -53,20 +52,13 @@ fn at_equilibrium_without_unbalance_the_shaft_carries_the_static_load() {
 #[test]
 fn unbalance_response_matches_the_closed_form_with_the_journal_held() {
     // Steady state of m ẍ + c ẋ + k x = U ω² cos ωt: amplitude U ω² / √((k − m ω²)² + (c ω)²).
-    let params = RotorParams {
-        static_load_x: 0.0,
-        ..RotorParams::default()
-    };
     let omega = 600.0; // rad/s, near enough to the 1414 rad/s mode to matter
-    let inputs = RotorInputs {
-        shaft_speed: omega,
-        ..RotorInputs::default()
-    };
-    let settings = RotorSettings {
-        tolerance: 1e-9,
-        ..RotorSettings::default()
-    };
-    let mut rotor = JeffcottRotor::new(params, inputs, settings, 0.0).expect("new");
+    let mut rotor = rotor_with(|params, inputs, settings| {
+        params.static_load_x = 0.0;
+        inputs.shaft_speed = omega;
+        settings.tolerance = 1e-9;
+    });
+    let params = *rotor.params();
     // Transient decays as exp(−ζ ω_n t) = exp(−28 t): 0.6 s leaves 5e-8 of it.
     run(&mut rotor, 0.6, 600);
     let (k, m, c) = (
@@ -91,13 +83,7 @@ fn unbalance_response_matches_the_closed_form_with_the_journal_held() {
 
 #[test]
 fn shaft_angle_is_integrated_across_speed_changes() {
-    let mut rotor = JeffcottRotor::new(
-        RotorParams::default(),
-        RotorInputs::default(),
-        RotorSettings::default(),
-        0.0,
-    )
-    .expect("new");
+    let mut rotor = rotor_with(|_, _, _| {});
     rotor.advance_to(0.01).expect("advance");
     let mut inputs = *rotor.inputs();
     inputs.shaft_speed = -100.0;
@@ -109,19 +95,7 @@ fn shaft_angle_is_integrated_across_speed_changes() {
 
 #[test]
 fn damping_force_uses_the_relative_velocity() {
-    let rotor = JeffcottRotor::new(
-        RotorParams::default(),
-        RotorInputs {
-            journal: JournalMotion {
-                vx: 0.01,
-                ..JournalMotion::default()
-            },
-            ..RotorInputs::default()
-        },
-        RotorSettings::default(),
-        0.0,
-    )
-    .expect("new");
+    let rotor = rotor_with(|_, inputs, _| inputs.journal.vx = 0.01);
     // Disk at rest, journal moving at +10 mm/s: the shaft pulls the journal back by c_s v.
     let o = rotor.outputs();
     assert!(
@@ -132,16 +106,7 @@ fn damping_force_uses_the_relative_velocity() {
 
 #[test]
 fn snapshot_continues_bit_identically() {
-    let mut a = JeffcottRotor::new(
-        RotorParams::default(),
-        RotorInputs::default(),
-        RotorSettings {
-            start_at_equilibrium: false,
-            ..RotorSettings::default()
-        },
-        0.0,
-    )
-    .expect("new");
+    let mut a = rotor_with(|_, _, settings| settings.start_at_equilibrium = false);
     run(&mut a, 0.01, 120);
     let mut b = JeffcottRotor::from_snapshot(a.snapshot()).expect("restore");
     run(&mut a, 0.02, 120);
@@ -162,13 +127,7 @@ fn unphysical_values_are_refused_by_name() {
         e.to_string(),
         "shaft_stiffness = -1 is out of range: must be > 0"
     );
-    let mut rotor = JeffcottRotor::new(
-        RotorParams::default(),
-        RotorInputs::default(),
-        RotorSettings::default(),
-        0.0,
-    )
-    .expect("new");
+    let mut rotor = rotor_with(|_, _, _| {});
     let mut inputs = *rotor.inputs();
     inputs.journal.x = f64::NAN;
     assert!(rotor.set_inputs(inputs).is_err());
