@@ -22,8 +22,8 @@ use bearing::signal::Band;
 use clap::{Parser, Subcommand, ValueEnum};
 
 use crate::error::CliError;
-use crate::options::BearingOptions;
-use crate::run::RunSpec;
+use crate::options::{BearingOptions, ModelSetup};
+use crate::run::{on_threads, RunSpec};
 use crate::sweep::{Figure, SweepJob};
 
 /// Prints a line to stdout, ignoring a closed pipe (`bearing ... | head` must not panic).
@@ -53,6 +53,22 @@ struct RecordOptions {
     /// Sample rate of the record [Hz].
     #[arg(long, default_value_t = 12_000.0)]
     sample_rate: f64,
+}
+
+impl RecordOptions {
+    /// The run of `setup` these options sample, validated.
+    fn spec(&self, setup: ModelSetup) -> Result<RunSpec, CliError> {
+        let spec = RunSpec {
+            params: setup.params,
+            inputs: setup.inputs,
+            settings: setup.settings,
+            settle: self.settle,
+            duration: self.duration,
+            sample_rate: self.sample_rate,
+        };
+        spec.validate()?;
+        Ok(spec)
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -250,15 +266,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
             record,
             out,
         } => {
-            let setup = bearing.resolved()?.to_model()?;
-            let spec = RunSpec {
-                params: setup.params,
-                inputs: setup.inputs,
-                settings: setup.settings,
-                settle: record.settle,
-                duration: record.duration,
-                sample_rate: record.sample_rate,
-            };
+            let spec = record.spec(bearing.resolved()?.to_model()?)?;
             let report = simulate::simulate(&spec, &out)?;
             say!(
                 "wrote {0}/signal.csv, {0}/statistics.json, {0}/signal.png\n\
@@ -302,16 +310,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
                     )));
                 }
             }
-            let setup = resolved.to_model()?;
-            RunSpec {
-                params: setup.params,
-                inputs: setup.inputs,
-                settings: setup.settings,
-                settle: record.settle,
-                duration: record.duration,
-                sample_rate: record.sample_rate,
-            }
-            .validate()?;
+            let spec = record.spec(resolved.to_model()?)?;
             let figures = match figure {
                 FigureChoice::Nine => vec![Figure::Fig9],
                 FigureChoice::Ten => vec![Figure::Fig10],
@@ -321,10 +320,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
             let job = SweepJob {
                 figures: figures.clone(),
                 out: out.clone(),
-                setup,
-                settle: record.settle,
-                duration: record.duration,
-                sample_rate: record.sample_rate,
+                record: spec,
                 thin,
                 threads,
                 restart,
@@ -489,16 +485,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
                 )));
             }
             let grid = identify::Grid::default();
-            let run = || identify::identify(&data, &out, &grid, duration);
-            let id = match threads {
-                Some(0) => return Err(CliError::Usage("--threads 0: must be >= 1".into())),
-                Some(n) => rayon::ThreadPoolBuilder::new()
-                    .num_threads(n)
-                    .build()
-                    .map_err(|e| CliError::Usage(format!("--threads {n}: {e}")))?
-                    .install(run)?,
-                None => run()?,
-            };
+            let id = on_threads(threads, || identify::identify(&data, &out, &grid, duration))??;
             say!("{}", identify::render(&id, 12));
             say!("wrote {0}/identify.json, {0}/psd.png", out.display());
         }

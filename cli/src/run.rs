@@ -114,6 +114,22 @@ impl RunSpec {
     }
 }
 
+/// Runs `work` on `threads` worker threads; None: on rayon's global pool (all cores).
+pub fn on_threads<T: Send>(
+    threads: Option<usize>,
+    work: impl FnOnce() -> T + Send,
+) -> Result<T, CliError> {
+    match threads {
+        Some(0) => Err(CliError::Usage("--threads 0: must be >= 1".into())),
+        Some(n) => Ok(rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map_err(|e| CliError::Usage(format!("--threads {n}: {e}")))?
+            .install(work)),
+        None => Ok(work()),
+    }
+}
+
 /// A sampled record of all outputs.
 #[derive(Clone, Debug, Default)]
 pub struct Recording {

@@ -14,9 +14,8 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::CliError;
-use crate::options::ModelSetup;
 use crate::plot::{ColorScale, Panel, Series};
-use crate::run::RunSpec;
+use crate::run::{on_threads, RunSpec};
 
 /// One of the paper's three studies.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -271,7 +270,7 @@ pub struct SweepSettings {
     pub thin: usize,
 }
 
-/// [`ModelSetup`] as plain data.
+/// [`ModelSetup`](crate::options::ModelSetup) as plain data.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct SetupRecord {
     /// Bearing parameters.
@@ -289,14 +288,9 @@ pub struct SweepJob {
     pub figures: Vec<Figure>,
     /// Output directory.
     pub out: PathBuf,
-    /// Fixed model setup.
-    pub setup: ModelSetup,
-    /// Settling time before each record \[s\].
-    pub settle: f64,
-    /// Record length \[s\].
-    pub duration: f64,
-    /// Sample rate \[Hz\].
-    pub sample_rate: f64,
+    /// The fixed model setup and the sampling of each record; the grid point replaces the
+    /// speed, the defect width and F_x.
+    pub record: RunSpec,
     /// Grid thinning.
     pub thin: usize,
     /// Worker threads (None: all cores).
@@ -354,13 +348,13 @@ pub fn run_sweep(job: &SweepJob) -> Result<SweepOutcome, CliError> {
     std::fs::create_dir_all(&job.out).map_err(|e| CliError::io(&job.out, e))?;
     let settings = SweepSettings {
         setup: SetupRecord {
-            params: job.setup.params,
-            load_y: job.setup.inputs.load_y,
-            settings: job.setup.settings,
+            params: job.record.params,
+            load_y: job.record.inputs.load_y,
+            settings: job.record.settings,
         },
-        settle: job.settle,
-        duration: job.duration,
-        sample_rate: job.sample_rate,
+        settle: job.record.settle,
+        duration: job.record.duration,
+        sample_rate: job.record.sample_rate,
         thin: job.thin,
     };
     let settings_path = job.out.join("sweep.json");
@@ -437,17 +431,13 @@ pub fn run_sweep(job: &SweepJob) -> Result<SweepOutcome, CliError> {
             .with_max_len(1)
             .map(|&(figure, point)| {
                 let spec = RunSpec {
-                    params: job.setup.params,
                     inputs: Inputs {
                         load_x: point.load_n,
-                        load_y: job.setup.inputs.load_y,
                         shaft_speed: rpm_to_rad_per_s(point.speed_rpm),
                         defect_width: point.width_mm * 1e-3,
+                        ..job.record.inputs
                     },
-                    settings: job.setup.settings,
-                    settle: job.settle,
-                    duration: job.duration,
-                    sample_rate: job.sample_rate,
+                    ..job.record
                 };
                 let run = || -> Result<SweepRow, CliError> {
                     let ax = spec.x_acceleration()?;
@@ -474,14 +464,7 @@ pub fn run_sweep(job: &SweepJob) -> Result<SweepOutcome, CliError> {
             })
             .collect()
     };
-    let results = match job.threads {
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .map_err(|e| CliError::Usage(format!("--threads {n}: {e}")))?
-            .install(run_all),
-        None => run_all(),
-    };
+    let results = on_threads(job.threads, run_all)?;
     bar.finish_and_clear();
     let seconds = started.elapsed().as_secs_f64();
     let computed = results.len();
