@@ -1,21 +1,25 @@
-//! Embedded explicit Runge–Kutta integration with error control: the step loop, the PI
-//! step-size controller, landing on the interval end and first-same-as-last reuse, shared by the
-//! methods (Hairer, Nørsett & Wanner, "Solving ODEs I", sections II.4 and II.5, and the DOPRI5
-//! and DOP853 codes). A method is a [`Tableau`]: one trial step and its scaled error.
+//! Embedded explicit Runge–Kutta integration with error control: the trial step of a pair and
+//! its error norm, and the step loop that lands on the interval end with first-same-as-last
+//! reuse (Hairer, Nørsett & Wanner, "Solving ODEs I", sections II.4 and II.5, and the DOPRI5
+//! and DOP853 codes; the step-size control is in `control`). A method is a [`Tableau`]: its
+//! coefficients and error weights.
 
 use std::marker::PhantomData;
 
 use serde::{Deserialize, Serialize};
 
-use super::{Integrator, MotionState, SecondOrderSystem, SolverError, SolverStats};
+use super::{
+    spend_step, Integrator, Leg, MotionState, SecondOrderSystem, SolverError, SolverStats,
+};
 
+pub use super::control::Control;
 pub use super::dop853::Dop853;
 pub use super::dopri5::Dopri5;
 
-/// Safety factor of the step-size update.
-const SAFETY: f64 = 0.9;
-/// ln 1e-4: the smallest previous error the PI controller remembers (as DOPRI5).
-const LOG_ERROR_FLOOR: f64 = -9.210_340_371_976_184;
+use super::control::{check_step_size, toward, StepSizer, LOG_ERROR_FLOOR};
+
+/// Most stages of a pair, counting the derivative at the new point.
+const MAX_STAGES: usize = 13;
 
 /// Settings of the adaptive method.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -40,8 +44,6 @@ impl Default for AdaptiveSettings {
         }
     }
 }
-
-impl AdaptiveSettings {}
 
 /// The error norm's scales for one system: the settings' tolerances with the system's factors
 /// on the absolute ones (see [`SecondOrderSystem::tolerance_weights`]).
@@ -69,31 +71,113 @@ impl<const N: usize> ErrorScale<'_, N> {
 /// (dq/dt, dv/dt) = (v, a), held as a MotionState for arithmetic convenience.
 pub type Derivative<const N: usize> = MotionState<N>;
 
-/// One embedded Runge–Kutta pair.
-pub trait Tableau: Clone + Copy + std::fmt::Debug + PartialEq + Default + 'static {
-    /// Order of the propagated solution (for the starting-step estimate).
-    const ORDER: i32;
-    /// Exponent of the error in the step-size update.
-    const EXPONENT: f64;
-    /// Exponent of the previous error (PI control; 0 = plain I control).
-    const BETA: f64;
-    /// Smallest and largest factor of a step-size change.
-    const FAC_MIN: f64;
-    /// See `FAC_MIN`.
-    const FAC_MAX: f64;
+/// Where a trial step starts: (t, y) with k1 = f(t, y), its size h and its end `t_new` (t + h,
+/// or the landing point exactly), and the error norm's scales.
+pub struct StepStart<'a, const N: usize> {
+    /// Start time \[s\].
+    pub t: f64,
+    /// Step size \[s\].
+    pub h: f64,
+    /// End time \[s\].
+    pub t_new: f64,
+    /// State at t.
+    pub y: &'a MotionState<N>,
+    /// f(t, y).
+    pub k1: &'a Derivative<N>,
+    /// Scales of the error norm.
+    pub scale: &'a ErrorScale<'a, N>,
+}
 
-    /// One trial step of size h from (t, y), where k1 = f(t, y), ending at `t_new` (t + h, or
-    /// the interval end exactly). Returns the new state, f(t_new, y_new) and the scaled error
-    /// norm (accept when <= 1). `f` evaluates the derivative and counts.
+/// A trial step's outcome: the new state, f at it, and the scaled error norm (accept <= 1).
+pub struct Trial<const N: usize> {
+    /// State at t_new.
+    pub y: MotionState<N>,
+    /// f(t_new, y).
+    pub f: Derivative<N>,
+    /// Scaled error norm.
+    pub error: f64,
+}
+
+/// One explicit embedded Runge–Kutta pair: its coefficients and its error estimate.
+pub trait Tableau: Clone + Copy + std::fmt::Debug + PartialEq + Default + 'static {
+    /// The step-size controller's constants.
+    const CONTROL: Control;
+    /// Stage abscissae c_1..c_s.
+    const C: &'static [f64];
+    /// Stage coefficients a_ij, rows 2..=s.
+    const A: &'static [&'static [f64]];
+    /// Weights of the propagated solution (s of them).
+    const B: &'static [f64];
+    /// Weights of the error estimate over the stages and then f at the new point.
+    const E: &'static [f64];
+    /// Weights of a lower-order second estimate that DOP853 blends with `E`: the error is then
+    /// |h|·‖E‖² / √(‖E‖² + 0.01 ‖E_LOW‖²) (Hairer, Nørsett & Wanner's DOP853).
+    const E_LOW: Option<&'static [f64]>;
+
+    /// One trial step; `f` evaluates the derivative (and counts).
+    #[inline(always)]
     fn attempt<const N: usize>(
         f: &mut impl FnMut(f64, &MotionState<N>) -> Derivative<N>,
-        scale: &ErrorScale<N>,
-        t: f64,
-        h: f64,
-        t_new: f64,
-        y: &MotionState<N>,
-        k1: &Derivative<N>,
-    ) -> (MotionState<N>, Derivative<N>, f64);
+        start: &StepStart<N>,
+    ) -> Trial<N> {
+        let stages = Self::B.len();
+        let (t, h) = (start.t, start.h);
+        let mut k = [*start.k1; MAX_STAGES];
+        for s in 1..stages {
+            let y = stage_state(start.y, h, Self::A[s - 1], &k[..s]);
+            k[s] = f(t + Self::C[s] * h, &y);
+        }
+        let y = stage_state(start.y, h, Self::B, &k[..stages]);
+        k[stages] = f(start.t_new, &y);
+        Trial {
+            error: error_norm::<Self, N>(&k[..=stages], start, &y),
+            y,
+            f: k[stages],
+        }
+    }
+}
+
+/// The scaled RMS error of a step from `start` to `y_new` with stages `k` (see [`Tableau::E`]).
+#[inline(always)]
+pub(super) fn error_norm<T: Tableau, const N: usize>(
+    k: &[Derivative<N>],
+    start: &StepStart<N>,
+    y_new: &MotionState<N>,
+) -> f64 {
+    let h = start.h;
+    let weighted = |e: &[f64], i: usize| {
+        let (mut q, mut v) = (0.0, 0.0);
+        for (ej, kj) in e.iter().zip(k) {
+            q += ej * kj.q[i];
+            v += ej * kj.v[i];
+        }
+        (q, v)
+    };
+    let (mut sum, mut sum_low) = (0.0, 0.0);
+    for i in 0..N {
+        let (sq, sv) = start.scale.scale(i, start.y, y_new);
+        let (eq, ev) = weighted(T::E, i);
+        match T::E_LOW {
+            None => sum += (h * eq / sq).powi(2) + (h * ev / sv).powi(2),
+            Some(low) => {
+                let (lq, lv) = weighted(low, i);
+                sum += (eq / sq).powi(2) + (ev / sv).powi(2);
+                sum_low += (lq / sq).powi(2) + (lv / sv).powi(2);
+            }
+        }
+    }
+    let components = (2 * N) as f64;
+    match T::E_LOW {
+        None => (sum / components).sqrt(),
+        Some(_) => {
+            let denominator = sum + 0.01 * sum_low;
+            if denominator > 0.0 {
+                h.abs() * sum / (denominator * components).sqrt()
+            } else {
+                0.0
+            }
+        }
+    }
 }
 
 /// y + h Σ_j a_j k_j over the first `a.len()` stages.
@@ -234,13 +318,13 @@ impl<const N: usize, T: Tableau> Adaptive<N, T> {
         let h1 = if dmax <= 1e-15 {
             (h0 * 1e-3).max(1e-6)
         } else {
-            (0.01 / dmax).powf(1.0 / f64::from(T::ORDER))
+            (0.01 / dmax).powf(1.0 / f64::from(T::CONTROL.order))
         };
         (100.0 * h0).min(h1).min(self.settings.max_step)
     }
 }
 
-fn is_finite<const N: usize>(y: &MotionState<N>) -> bool {
+pub(crate) fn is_finite<const N: usize>(y: &MotionState<N>) -> bool {
     y.q.iter().chain(y.v.iter()).all(|x| x.is_finite())
 }
 
@@ -248,11 +332,14 @@ impl<const N: usize, T: Tableau> Integrator<N> for Adaptive<N, T> {
     fn integrate<S: SecondOrderSystem<N>>(
         &mut self,
         system: &S,
-        t0: f64,
-        t1: f64,
-        state: &mut MotionState<N>,
-        step_budget: &mut u64,
+        leg: Leg<N>,
     ) -> Result<(), SolverError> {
+        let Leg {
+            t0,
+            t1,
+            state,
+            budget,
+        } = leg;
         let mut t = t0;
         let mut y = *state;
         let weights: [(f64, f64); N] = std::array::from_fn(|k| system.tolerance_weights(k));
@@ -268,39 +355,26 @@ impl<const N: usize, T: Tableau> Integrator<N> for Adaptive<N, T> {
             h = self.initial_step(system, t, &y, &k1, t1 - t0, &weights);
         }
         h = h.min(self.settings.max_step);
-        let mut last_rejected = false;
+        let mut sizer = StepSizer {
+            control: T::CONTROL,
+            last_rejected: false,
+        };
         loop {
-            if *step_budget == 0 {
-                *state = y;
-                return Err(SolverError::TooManySteps {
-                    time_reached: t,
-                    cap: 0,
-                });
-            }
-            *step_budget -= 1;
-            let min_step = 16.0 * f64::EPSILON * t.abs().max(1e-3);
-            if h < min_step {
+            if let Err(e) = spend_step(budget, t).and_then(|()| check_step_size(t, h)) {
                 *state = y;
                 self.memory.fsal = None;
-                return Err(SolverError::StepSizeUnderflow {
-                    time_reached: t,
-                    step: h,
-                });
+                return Err(e);
             }
-            // Land exactly on t1 rather than leave a sliver.
             let proposal = h;
-            let landing = t + 1.01 * h >= t1;
-            if landing {
-                h = t1 - t;
-            }
-            let t_new = if landing { t1 } else { t + h };
+            let (step, t_new, landing) = toward(t, h, t1);
+            h = step;
             let settings = self.settings;
             let scale = ErrorScale {
                 settings: &settings,
                 weights,
             };
             let mut evaluations = 0;
-            let (y_new, k_new, err) = T::attempt(
+            let trial = T::attempt(
                 &mut |ts, ys| {
                     evaluations += 1;
                     MotionState {
@@ -308,54 +382,30 @@ impl<const N: usize, T: Tableau> Integrator<N> for Adaptive<N, T> {
                         v: system.acceleration(ts, &ys.q, &ys.v),
                     }
                 },
-                &scale,
-                t,
-                h,
-                t_new,
-                &y,
-                &k1,
+                &StepStart {
+                    t,
+                    h,
+                    t_new,
+                    y: &y,
+                    k1: &k1,
+                    scale: &scale,
+                },
             );
             self.stats.rhs_evaluations += evaluations;
-
-            if !(err.is_finite() && is_finite(&y_new) && is_finite(&k_new)) {
-                // A trial that blew up: shrink hard and retry.
-                self.stats.rejected += 1;
-                last_rejected = true;
-                h *= T::FAC_MIN;
-                continue;
-            }
-
-            let log_err = err.max(1e-300).ln();
-            if err <= 1.0 {
-                self.stats.steps += 1;
-                let fac = ((T::EXPONENT * log_err - T::BETA * self.memory.log_previous_error)
-                    .exp()
-                    / SAFETY)
-                    .clamp(1.0 / T::FAC_MAX, 1.0 / T::FAC_MIN);
-                let mut h_next = h / fac;
-                if last_rejected {
-                    h_next = h_next.min(h);
+            let landed_from = landing.then_some(proposal);
+            let log_previous = &mut self.memory.log_previous_error;
+            match sizer.judge(&trial, h, landed_from, log_previous, &mut self.stats) {
+                Err(retry) => h = retry,
+                Ok(h_next) => {
+                    (t, y, k1) = (t_new, trial.y, trial.f);
+                    h = h_next.min(self.settings.max_step);
+                    if landing {
+                        *state = y;
+                        self.memory.next_step = h;
+                        self.memory.fsal = Some((t, y, k1));
+                        return Ok(());
+                    }
                 }
-                if landing {
-                    // The shortened step says nothing against the step it replaced.
-                    h_next = h_next.max(proposal);
-                }
-                self.memory.log_previous_error = log_err.max(LOG_ERROR_FLOOR);
-                last_rejected = false;
-                t = t_new;
-                y = y_new;
-                k1 = k_new;
-                h = h_next.min(self.settings.max_step);
-                if landing {
-                    *state = y;
-                    self.memory.next_step = h;
-                    self.memory.fsal = Some((t, y, k1));
-                    return Ok(());
-                }
-            } else {
-                self.stats.rejected += 1;
-                last_rejected = true;
-                h /= ((T::EXPONENT * log_err).exp() / SAFETY).min(1.0 / T::FAC_MIN);
             }
         }
     }
@@ -369,33 +419,21 @@ impl<const N: usize, T: Tableau> Integrator<N> for Adaptive<N, T> {
 mod tests {
     use super::*;
     use crate::test_problems::LinearOscillator;
+    use crate::Jacobian;
 
-    fn run(rtol: f64, osc: &LinearOscillator, t_end: f64, outputs: usize) -> (f64, SolverStats) {
+    fn run(rtol: f64, osc: &LinearOscillator, t_end: f64, outputs: u32) -> (f64, SolverStats) {
         let mut dp = DormandPrince::<1>::new(AdaptiveSettings {
             rtol,
             atol_position: rtol * 1e-3,
             atol_velocity: rtol * 1e-3 * osc.omega,
             max_step: f64::INFINITY,
         });
-        let mut y = MotionState { q: [1.0], v: [0.0] };
-        let mut budget = u64::MAX;
-        let mut max_err: f64 = 0.0;
-        for k in 1..=outputs {
-            let ta = (k - 1) as f64 * t_end / outputs as f64;
-            let tb = k as f64 * t_end / outputs as f64;
-            dp.integrate(osc, ta, tb, &mut y, &mut budget).unwrap();
-            let (q, _) = osc.exact(tb);
-            max_err = max_err.max((y.q[0] - q).abs());
-        }
-        (max_err, dp.stats())
+        (osc.sampled_error(&mut dp, t_end, outputs), dp.stats())
     }
 
     #[test]
     fn oscillator_matches_closed_form_and_error_falls_with_tolerance() {
-        let osc = LinearOscillator {
-            omega: 2.0 * std::f64::consts::PI * 50.0,
-            zeta: 0.05,
-        };
+        let osc = LinearOscillator::new(2.0 * std::f64::consts::PI * 50.0, 0.05);
         let mut previous = f64::INFINITY;
         for rtol in [1e-4, 1e-6, 1e-8, 1e-10] {
             let (err, stats) = run(rtol, &osc, 0.2, 20);
@@ -410,10 +448,7 @@ mod tests {
     fn fifth_order_step_count_scaling() {
         // For a p-th order method the steps grow like rtol^(-1/(p+1)); with p = 4 error
         // control (local extrapolation to 5), 100x tighter tolerance costs ~100^(1/5) = 2.5x.
-        let osc = LinearOscillator {
-            omega: 2.0 * std::f64::consts::PI * 50.0,
-            zeta: 0.0,
-        };
+        let osc = LinearOscillator::new(2.0 * std::f64::consts::PI * 50.0, 0.0);
         let (_, s1) = run(1e-6, &osc, 1.0, 1);
         let (_, s2) = run(1e-8, &osc, 1.0, 1);
         let ratio = s2.steps as f64 / s1.steps as f64;
@@ -430,10 +465,7 @@ mod tests {
     /// nothing can violate and a step cap make the method run at fixed steps. Also checks the
     /// evaluation count: `evaluations_per_step` per step plus the first derivative.
     fn fixed_step_error<T: Tableau>(steps: u32, evaluations_per_step: u64) -> f64 {
-        let osc = LinearOscillator {
-            omega: 2.0 * std::f64::consts::PI,
-            zeta: 0.1,
-        };
+        let osc = LinearOscillator::new(2.0 * std::f64::consts::PI, 0.1);
         let h = 1.0 / f64::from(steps);
         let mut dp = Adaptive::<1, T>::new(AdaptiveSettings {
             rtol: 0.0,
@@ -446,7 +478,8 @@ mod tests {
         let mut budget = u64::MAX;
         for k in 0..steps {
             let (a, b) = (f64::from(k) * h, f64::from(k + 1) * h);
-            dp.integrate(&osc, a, b, &mut y, &mut budget).unwrap();
+            dp.integrate(&osc, Leg::new(a, b, &mut y, &mut budget))
+                .unwrap();
         }
         assert_eq!(dp.stats.steps, u64::from(steps));
         assert_eq!(
@@ -456,32 +489,30 @@ mod tests {
         (y.q[0] - osc.exact(1.0).0).abs()
     }
 
-    #[test]
-    fn fixed_step_error_shows_fifth_order() {
-        let (e1, e2) = (
-            fixed_step_error::<Dopri5>(20, 6),
-            fixed_step_error::<Dopri5>(40, 6),
-        );
-        let order = (e1 / e2).log2();
-        assert!((4.7..5.3).contains(&order), "order {order}: {e1:e}, {e2:e}");
+    /// The observed order of `T` from `steps` and twice as many fixed steps.
+    fn observed_order<T: Tableau>(steps: u32, evaluations_per_step: u64) -> f64 {
+        let e1 = fixed_step_error::<T>(steps, evaluations_per_step);
+        let e2 = fixed_step_error::<T>(2 * steps, evaluations_per_step);
+        (e1 / e2).log2()
     }
 
     #[test]
-    fn dop853_fixed_step_error_shows_eighth_order() {
-        let (e1, e2) = (
-            fixed_step_error::<Dop853>(8, 12),
-            fixed_step_error::<Dop853>(16, 12),
+    fn fixed_step_errors_show_the_orders() {
+        let fifth = observed_order::<Dopri5>(20, 6);
+        assert!(
+            (4.7..5.3).contains(&fifth),
+            "Dormand–Prince 5(4): order {fifth}"
         );
-        let order = (e1 / e2).log2();
-        assert!((7.5..8.7).contains(&order), "order {order}: {e1:e}, {e2:e}");
+        let eighth = observed_order::<Dop853>(8, 12);
+        assert!(
+            (7.5..8.7).contains(&eighth),
+            "Dormand–Prince 8(5,3): order {eighth}"
+        );
     }
 
     #[test]
     fn dop853_meets_tolerances_with_fewer_steps_than_dopri5_when_tight() {
-        let osc = LinearOscillator {
-            omega: 2.0 * std::f64::consts::PI * 50.0,
-            zeta: 0.05,
-        };
+        let osc = LinearOscillator::new(2.0 * std::f64::consts::PI * 50.0, 0.05);
         let settings = AdaptiveSettings {
             rtol: 1e-10,
             atol_position: 1e-13,
@@ -494,11 +525,13 @@ mod tests {
             let mut budget = u64::MAX;
             let stats = if eighth {
                 let mut dp = DormandPrince853::<1>::new(settings);
-                dp.integrate(&osc, 0.0, 0.2, &mut y, &mut budget).unwrap();
+                dp.integrate(&osc, Leg::new(0.0, 0.2, &mut y, &mut budget))
+                    .unwrap();
                 dp.stats
             } else {
                 let mut dp = DormandPrince::<1>::new(settings);
-                dp.integrate(&osc, 0.0, 0.2, &mut y, &mut budget).unwrap();
+                dp.integrate(&osc, Leg::new(0.0, 0.2, &mut y, &mut budget))
+                    .unwrap();
                 dp.stats
             };
             let err = (y.q[0] - osc.exact(0.2).0).abs();
@@ -513,36 +546,37 @@ mod tests {
         );
     }
 
-    #[test]
-    fn lands_exactly_on_the_end_time() {
-        let osc = LinearOscillator {
-            omega: 10.0,
-            zeta: 0.1,
-        };
+    /// Dormand–Prince 5(4) at the default settings from q = 1 at rest over [0, t_end], in one
+    /// call allowed `budget` steps.
+    fn one_call(
+        omega: f64,
+        t_end: f64,
+        mut budget: u64,
+    ) -> (DormandPrince<1>, f64, Result<(), SolverError>) {
         let mut dp = DormandPrince::<1>::new(AdaptiveSettings::default());
         let mut y = MotionState { q: [1.0], v: [0.0] };
-        let mut budget = 1_000_000;
-        dp.integrate(&osc, 0.0, 0.123456789, &mut y, &mut budget)
-            .unwrap();
+        let result = dp.integrate(
+            &LinearOscillator::new(omega, 0.1),
+            Leg::new(0.0, t_end, &mut y, &mut budget),
+        );
+        (dp, y.q[0], result)
+    }
+
+    #[test]
+    fn lands_exactly_on_the_end_time() {
+        let (dp, _, result) = one_call(10.0, 0.123456789, 1_000_000);
+        result.unwrap();
         let (tf, _, _) = dp.memory.fsal.unwrap();
         assert_eq!(tf, 0.123456789);
     }
 
     #[test]
     fn budget_exhaustion_is_an_error_with_the_time_reached() {
-        let osc = LinearOscillator {
-            omega: 1000.0,
-            zeta: 0.0,
-        };
-        let mut dp = DormandPrince::<1>::new(AdaptiveSettings::default());
-        let mut y = MotionState { q: [1.0], v: [0.0] };
-        let mut budget = 10;
-        let err = dp
-            .integrate(&osc, 0.0, 10.0, &mut y, &mut budget)
-            .unwrap_err();
+        let (_, q, result) = one_call(1000.0, 10.0, 10);
+        let err = result.unwrap_err();
         assert!(matches!(err, SolverError::TooManySteps { .. }));
         assert!(err.time_reached() > 0.0 && err.time_reached() < 10.0);
-        assert!(y.q[0].is_finite());
+        assert!(q.is_finite());
     }
 
     struct Blowup;
@@ -550,12 +584,7 @@ mod tests {
         fn acceleration(&self, t: f64, _q: &[f64; 1], _v: &[f64; 1]) -> [f64; 1] {
             [if t > 0.5 { f64::NAN } else { 1.0 }]
         }
-        fn acceleration_jacobian(
-            &self,
-            _t: f64,
-            _q: &[f64; 1],
-            _v: &[f64; 1],
-        ) -> (nalgebra::SMatrix<f64, 1, 1>, nalgebra::SMatrix<f64, 1, 1>) {
+        fn acceleration_jacobian(&self, _t: f64, _q: &[f64; 1], _v: &[f64; 1]) -> Jacobian<1> {
             unreachable!()
         }
     }
@@ -566,7 +595,7 @@ mod tests {
         let mut y = MotionState { q: [0.0], v: [0.0] };
         let mut budget = 100_000;
         let err = dp
-            .integrate(&Blowup, 0.0, 1.0, &mut y, &mut budget)
+            .integrate(&Blowup, Leg::new(0.0, 1.0, &mut y, &mut budget))
             .unwrap_err();
         let t = err.time_reached();
         assert!(t <= 0.5 && t > 0.49, "{err}");

@@ -11,13 +11,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::adaptive::{AdaptiveSettings, Derivative, ErrorScale, Tableau};
-use super::{MotionState, SecondOrderSystem, SolverError, SolverStats};
-
-/// Safety factor of the step-size update (as in `adaptive`).
-const SAFETY: f64 = 0.9;
-/// ln 1e-4: the smallest previous error the PI controller remembers.
-const LOG_ERROR_FLOOR: f64 = -9.210_340_371_976_184;
+use super::adaptive::{is_finite, AdaptiveSettings, Derivative, ErrorScale, StepStart, Tableau};
+use super::control::{check_step_size, toward, StepSizer, LOG_ERROR_FLOOR};
+use super::{spend_step, MotionState, SecondOrderSystem, SolverError, SolverStats};
 
 /// One accepted step \[t0, t1\]: the state and the acceleration at both ends.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -141,30 +137,6 @@ pub struct Crossing<const N: usize, S: Tableau, R: Tableau> {
     method: std::marker::PhantomData<(S, R)>,
 }
 
-fn is_finite<const N: usize>(y: &MotionState<N>) -> bool {
-    y.q.iter().chain(y.v.iter()).all(|x| x.is_finite())
-}
-
-/// The constants of a pair's controller, and its step.
-#[derive(Clone, Copy)]
-struct Method {
-    exponent: f64,
-    beta: f64,
-    fac_min: f64,
-    fac_max: f64,
-}
-
-impl Method {
-    fn of<T: Tableau>() -> Self {
-        Self {
-            exponent: T::EXPONENT,
-            beta: T::BETA,
-            fac_min: T::FAC_MIN,
-            fac_max: T::FAC_MAX,
-        }
-    }
-}
-
 impl<const N: usize, S: Tableau, R: Tableau> Crossing<N, S, R> {
     /// A fresh integrator.
     pub fn new(settings: AdaptiveSettings) -> Self {
@@ -181,14 +153,6 @@ impl<const N: usize, S: Tableau, R: Tableau> Crossing<N, S, R> {
             self.memory.rough
         } else {
             self.memory.smooth
-        }
-    }
-
-    fn controller_mut(&mut self, rough: bool) -> &mut Controller {
-        if rough {
-            &mut self.memory.rough
-        } else {
-            &mut self.memory.smooth
         }
     }
 
@@ -237,33 +201,17 @@ impl<const N: usize, S: Tableau, R: Tableau> Crossing<N, S, R> {
             h = (t_end - t).max(1e-9);
         }
         h = h.min(self.settings.max_step);
-        let mut last_rejected = false;
+        let mut sizer = StepSizer {
+            control: S::CONTROL,
+            last_rejected: false,
+        };
         loop {
-            let m = if rough {
-                Method::of::<R>()
-            } else {
-                Method::of::<S>()
-            };
-            if *step_budget == 0 {
-                return Err(SolverError::TooManySteps {
-                    time_reached: t,
-                    cap: 0,
-                });
-            }
-            *step_budget -= 1;
-            let min_step = 16.0 * f64::EPSILON * t.abs().max(1e-3);
-            if h < min_step {
-                return Err(SolverError::StepSizeUnderflow {
-                    time_reached: t,
-                    step: h,
-                });
-            }
+            sizer.control = if rough { R::CONTROL } else { S::CONTROL };
+            spend_step(step_budget, t)?;
+            check_step_size(t, h)?;
             let proposal = h;
-            let landing = t + 1.01 * h >= landing_point;
-            if landing {
-                h = landing_point - t;
-            }
-            let t_new = if landing { landing_point } else { t + h };
+            let (step, t_new, landing) = toward(t, h, landing_point);
+            h = step;
             let scale = ErrorScale {
                 settings: &self.settings,
                 weights,
@@ -276,67 +224,66 @@ impl<const N: usize, S: Tableau, R: Tableau> Crossing<N, S, R> {
                     v: system.acceleration(ts, &ys.q, &ys.v),
                 }
             };
-            let (y_new, k_new, err) = if rough {
-                R::attempt(&mut f, &scale, t, h, t_new, &y, &k1)
+            let start = StepStart {
+                t,
+                h,
+                t_new,
+                y: &y,
+                k1: &k1,
+                scale: &scale,
+            };
+            let trial = if rough {
+                R::attempt(&mut f, &start)
             } else {
-                S::attempt(&mut f, &scale, t, h, t_new, &y, &k1)
+                S::attempt(&mut f, &start)
             };
             self.stats.rhs_evaluations += evaluations;
-            if !(err.is_finite() && is_finite(&y_new) && is_finite(&k_new)) {
-                self.stats.rejected += 1;
-                last_rejected = true;
-                h *= m.fac_min;
-                continue;
-            }
-            let log_err = err.max(1e-300).ln();
-            if err <= 1.0 {
-                self.stats.steps += 1;
-                let controller = self.controller(rough);
-                let fac = ((m.exponent * log_err - m.beta * controller.log_previous_error).exp()
-                    / SAFETY)
-                    .clamp(1.0 / m.fac_max, 1.0 / m.fac_min);
-                let mut h_next = h / fac;
-                if last_rejected {
-                    h_next = h_next.min(h);
-                }
-                if landing {
-                    h_next = h_next.max(proposal);
-                }
-                self.controller_mut(rough).log_previous_error = log_err.max(LOG_ERROR_FLOOR);
-                last_rejected = false;
-                let segment = Segment {
-                    t0: t,
-                    y0: y,
-                    f0: k1,
-                    t1: t_new,
-                    y1: y_new,
-                    f1: k_new,
-                };
-                self.memory.segment = Some(segment);
-                t = t_new;
-                y = y_new;
-                k1 = k_new;
-                h = h_next.min(self.settings.max_step);
-                self.controller_mut(rough).next_step = h;
-                if t >= t_end {
-                    return Ok(segment.interpolate(t_end));
-                }
-                if landing {
-                    let was_rough = rough;
-                    (landing_point, rough) = landings.next_after(t);
-                    if rough != was_rough {
-                        // The other method continues with its own last step size.
-                        let next = self.controller(rough).next_step;
-                        if next > 0.0 && next.is_finite() {
-                            h = next.min(self.settings.max_step);
-                        }
-                        last_rejected = false;
-                    }
-                }
+            let landed_from = landing.then_some(proposal);
+            let controller = if rough {
+                &mut self.memory.rough
             } else {
-                self.stats.rejected += 1;
-                last_rejected = true;
-                h /= ((m.exponent * log_err).exp() / SAFETY).min(1.0 / m.fac_min);
+                &mut self.memory.smooth
+            };
+            let verdict = sizer.judge(
+                &trial,
+                h,
+                landed_from,
+                &mut controller.log_previous_error,
+                &mut self.stats,
+            );
+            let h_next = match verdict {
+                Ok(h_next) => h_next,
+                Err(retry) => {
+                    h = retry;
+                    continue;
+                }
+            };
+            let segment = Segment {
+                t0: t,
+                y0: y,
+                f0: k1,
+                t1: t_new,
+                y1: trial.y,
+                f1: trial.f,
+            };
+            self.memory.segment = Some(segment);
+            (t, y, k1) = (t_new, trial.y, trial.f);
+            h = h_next.min(self.settings.max_step);
+            controller.next_step = h;
+            if t >= t_end {
+                return Ok(segment.interpolate(t_end));
+            }
+            if landing {
+                let was_rough = rough;
+                (landing_point, rough) = landings.next_after(t);
+                if rough != was_rough {
+                    // The other method continues with its own last step size.
+                    let next = self.controller(rough).next_step;
+                    if next > 0.0 && next.is_finite() {
+                        h = next.min(self.settings.max_step);
+                    }
+                    sizer.last_rejected = false;
+                }
             }
         }
     }
@@ -398,10 +345,8 @@ mod tests {
         }
     }
 
-    const OSCILLATOR: LinearOscillator = LinearOscillator {
-        omega: 2.0 * std::f64::consts::PI * 50.0,
-        zeta: 0.05,
-    };
+    const OSCILLATOR: LinearOscillator =
+        LinearOscillator::new(2.0 * std::f64::consts::PI * 50.0, 0.05);
 
     fn settings() -> AdaptiveSettings {
         AdaptiveSettings {

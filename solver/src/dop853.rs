@@ -3,8 +3,7 @@
 //! is the next step's first (twelve evaluations per step); eighth-order solution, error from the
 //! blend of fifth- and third-order estimates of DOP853.
 
-use super::adaptive::{stage_state, Derivative, ErrorScale, Tableau};
-use super::MotionState;
+use super::adaptive::{Control, Tableau};
 
 /// Dormand–Prince 8(5,3).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -137,62 +136,21 @@ const E5: [f64; 12] = [
     0.08192320648511571,
     -0.022355307863886294,
 ];
-/// Third-order embedded weights subtracted from B (stages 1, 9 and 12).
-const BHH: [(usize, f64); 3] = [
-    (0, 0.2440944881889764),
-    (8, 0.7338466882816118),
-    (11, 0.022058823529411766),
-];
+/// Third-order error weights: B less DOP853's third-order weights (stages 1, 9 and 12).
+const E3: [f64; 12] = {
+    let mut e = B;
+    e[0] -= 0.2440944881889764;
+    e[8] -= 0.7338466882816118;
+    e[11] -= 0.022058823529411766;
+    e
+};
 
 impl Tableau for Dop853 {
-    const ORDER: i32 = 8;
-    // DOP853's defaults: I control with exponent 1/8, factors in [1/3, 6].
-    const EXPONENT: f64 = 1.0 / 8.0;
-    const BETA: f64 = 0.0;
-    const FAC_MIN: f64 = 0.333;
-    const FAC_MAX: f64 = 6.0;
-
-    #[inline]
-    fn attempt<const N: usize>(
-        f: &mut impl FnMut(f64, &MotionState<N>) -> Derivative<N>,
-        scale: &ErrorScale<N>,
-        t: f64,
-        h: f64,
-        t_new: f64,
-        y: &MotionState<N>,
-        k1: &Derivative<N>,
-    ) -> (MotionState<N>, Derivative<N>, f64) {
-        let mut k = [*k1; 12];
-        for s in 1..12 {
-            k[s] = f(t + C[s] * h, &stage_state(y, h, A[s - 1], &k[..s]));
-        }
-        let y_new = stage_state(y, h, &B, &k);
-        let k_new = f(t_new, &y_new);
-        let mut e5 = [0.0; 12];
-        let mut e3 = B;
-        e5.copy_from_slice(&E5);
-        for (j, b) in BHH {
-            e3[j] -= b;
-        }
-        let (mut sum5, mut sum3) = (0.0, 0.0);
-        for i in 0..N {
-            let (mut q5, mut v5, mut q3, mut v3) = (0.0, 0.0, 0.0, 0.0);
-            for j in 0..12 {
-                q5 += e5[j] * k[j].q[i];
-                v5 += e5[j] * k[j].v[i];
-                q3 += e3[j] * k[j].q[i];
-                v3 += e3[j] * k[j].v[i];
-            }
-            let (sq, sv) = scale.scale(i, y, &y_new);
-            sum5 += (q5 / sq).powi(2) + (v5 / sv).powi(2);
-            sum3 += (q3 / sq).powi(2) + (v3 / sv).powi(2);
-        }
-        let denominator = sum5 + 0.01 * sum3;
-        let err = if denominator > 0.0 {
-            h.abs() * sum5 / (denominator * (2 * N) as f64).sqrt()
-        } else {
-            0.0
-        };
-        (y_new, k_new, err)
-    }
+    // DOP853's defaults: I control (β = 0), factors in [1/3, 6].
+    const CONTROL: Control = Control::new(8, 0.0, 0.333, 6.0);
+    const C: &'static [f64] = &C;
+    const A: &'static [&'static [f64]] = &A;
+    const B: &'static [f64] = &B;
+    const E: &'static [f64] = &E5;
+    const E_LOW: Option<&'static [f64]> = Some(&E3);
 }

@@ -2,7 +2,7 @@
 //! seven stages, first same as last, so six evaluations per step; fifth-order solution with a
 //! fourth-order embedded estimate.
 
-use super::adaptive::{stage_state, Derivative, ErrorScale, Tableau};
+use super::adaptive::{error_norm, stage_state, Control, Derivative, StepStart, Tableau, Trial};
 use super::MotionState;
 
 /// Dormand–Prince 5(4).
@@ -47,41 +47,34 @@ const E: [f64; 7] = [
 ];
 
 impl Tableau for Dopri5 {
-    const ORDER: i32 = 5;
-    // DOPRI5's PI controller: β = 0.04, exponent 1/5 − 0.75 β.
-    const EXPONENT: f64 = 0.2 - 0.75 * 0.04;
-    const BETA: f64 = 0.04;
-    const FAC_MIN: f64 = 0.2;
-    const FAC_MAX: f64 = 10.0;
+    // DOPRI5's PI controller: β = 0.04, factors in [0.2, 10].
+    const CONTROL: Control = Control::new(5, 0.04, 0.2, 10.0);
+    const C: &'static [f64] = &C;
+    const A: &'static [&'static [f64]] = &[&A2, &A3, &A4, &A5, &A6];
+    const B: &'static [f64] = &B;
+    const E: &'static [f64] = &E;
+    const E_LOW: Option<&'static [f64]> = None;
 
-    #[inline]
+    /// The stages written out: with constant row lengths the step costs 8 % fewer instructions
+    /// than the generic loop (callgrind, 15,500 rpm with W = 2 mm).
+    #[inline(always)]
     fn attempt<const N: usize>(
         f: &mut impl FnMut(f64, &MotionState<N>) -> Derivative<N>,
-        scale: &ErrorScale<N>,
-        t: f64,
-        h: f64,
-        t_new: f64,
-        y: &MotionState<N>,
-        k1: &Derivative<N>,
-    ) -> (MotionState<N>, Derivative<N>, f64) {
-        let mut k = [*k1; 7];
+        start: &StepStart<N>,
+    ) -> Trial<N> {
+        let (t, h, y) = (start.t, start.h, start.y);
+        let mut k = [*start.k1; 7];
         k[1] = f(t + C[1] * h, &stage_state(y, h, &A2, &k[..1]));
         k[2] = f(t + C[2] * h, &stage_state(y, h, &A3, &k[..2]));
         k[3] = f(t + C[3] * h, &stage_state(y, h, &A4, &k[..3]));
         k[4] = f(t + C[4] * h, &stage_state(y, h, &A5, &k[..4]));
         k[5] = f(t + C[5] * h, &stage_state(y, h, &A6, &k[..5]));
         let y_new = stage_state(y, h, &B, &k[..6]);
-        k[6] = f(t_new, &y_new);
-        let mut sum = 0.0;
-        for i in 0..N {
-            let (mut eq, mut ev) = (0.0, 0.0);
-            for (e, kj) in E.iter().zip(&k) {
-                eq += e * kj.q[i];
-                ev += e * kj.v[i];
-            }
-            let (sq, sv) = scale.scale(i, y, &y_new);
-            sum += (h * eq / sq).powi(2) + (h * ev / sv).powi(2);
+        k[6] = f(start.t_new, &y_new);
+        Trial {
+            error: error_norm::<Self, N>(&k, start, &y_new),
+            y: y_new,
+            f: k[6],
         }
-        (y_new, k[6], (sum / (2 * N) as f64).sqrt())
     }
 }

@@ -8,6 +8,7 @@
 #![forbid(unsafe_code)]
 
 pub mod adaptive;
+pub mod control;
 pub mod crossing;
 pub mod dop853;
 pub mod dopri5;
@@ -26,12 +27,7 @@ pub trait SecondOrderSystem<const N: usize> {
     fn acceleration(&self, t: f64, q: &[f64; N], v: &[f64; N]) -> [f64; N];
 
     /// (∂f/∂q, ∂f/∂v) at (t, q, v), for implicit methods.
-    fn acceleration_jacobian(
-        &self,
-        t: f64,
-        q: &[f64; N],
-        v: &[f64; N],
-    ) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>);
+    fn acceleration_jacobian(&self, t: f64, q: &[f64; N], v: &[f64; N]) -> Jacobian<N>;
 
     /// Factors (position, velocity) on the adaptive methods' absolute tolerances for component
     /// k: 1 for a component measured like the reference scales, smaller for one whose error
@@ -41,6 +37,9 @@ pub trait SecondOrderSystem<const N: usize> {
         (1.0, 1.0)
     }
 }
+
+/// (∂f/∂q, ∂f/∂v) of a [`SecondOrderSystem`] with N degrees of freedom.
+pub type Jacobian<const N: usize> = (SMatrix<f64, N, N>, SMatrix<f64, N, N>);
 
 /// Positions and velocities of the system at one instant.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -100,17 +99,52 @@ pub struct SolverStats {
     pub newton_iterations: u64,
 }
 
-/// One integration method. `integrate` advances `state` from `t0` to exactly `t1` over an interval
-/// on which the system is smooth, spending at most `*step_budget` steps (decremented).
+/// One call of [`Integrator::integrate`]: from `t0` to exactly `t1` (> t0), over an interval on
+/// which the system is smooth, spending at most `*budget` steps (decremented). On error `state`
+/// holds the last accepted point.
+pub struct Leg<'a, const N: usize> {
+    /// Start time \[s\].
+    pub t0: f64,
+    /// End time \[s\].
+    pub t1: f64,
+    /// The state at t0 on entry, at t1 (or the time reached) on return.
+    pub state: &'a mut MotionState<N>,
+    /// Steps the call may still take.
+    pub budget: &'a mut u64,
+}
+
+impl<'a, const N: usize> Leg<'a, N> {
+    /// From t0 to t1 with `state` and `budget`.
+    pub fn new(t0: f64, t1: f64, state: &'a mut MotionState<N>, budget: &'a mut u64) -> Self {
+        Self {
+            t0,
+            t1,
+            state,
+            budget,
+        }
+    }
+}
+
+/// Spends one step of `budget` at time t, or says that none is left.
+#[inline]
+pub(crate) fn spend_step(budget: &mut u64, t: f64) -> Result<(), SolverError> {
+    if *budget == 0 {
+        return Err(SolverError::TooManySteps {
+            time_reached: t,
+            cap: 0,
+        });
+    }
+    *budget -= 1;
+    Ok(())
+}
+
+/// One integration method.
 pub trait Integrator<const N: usize> {
-    /// Integrates from t0 to t1 (t1 > t0). On error `state` holds the last accepted point.
+    /// Integrates one [`Leg`].
     fn integrate<S: SecondOrderSystem<N>>(
         &mut self,
         system: &S,
-        t0: f64,
-        t1: f64,
-        state: &mut MotionState<N>,
-        step_budget: &mut u64,
+        leg: Leg<N>,
     ) -> Result<(), SolverError>;
 
     /// Counters so far.
@@ -169,12 +203,7 @@ pub(crate) mod test_problems {
         fn acceleration(&self, _t: f64, q: &[f64; 1], v: &[f64; 1]) -> [f64; 1] {
             [-2.0 * self.zeta * self.omega * v[0] - self.omega * self.omega * q[0]]
         }
-        fn acceleration_jacobian(
-            &self,
-            _t: f64,
-            _q: &[f64; 1],
-            _v: &[f64; 1],
-        ) -> (SMatrix<f64, 1, 1>, SMatrix<f64, 1, 1>) {
+        fn acceleration_jacobian(&self, _t: f64, _q: &[f64; 1], _v: &[f64; 1]) -> Jacobian<1> {
             (
                 SMatrix::<f64, 1, 1>::new(-self.omega * self.omega),
                 SMatrix::<f64, 1, 1>::new(-2.0 * self.zeta * self.omega),
@@ -183,6 +212,33 @@ pub(crate) mod test_problems {
     }
 
     impl LinearOscillator {
+        /// Oscillator with natural frequency `omega` \[rad/s\] and damping ratio `zeta`.
+        pub const fn new(omega: f64, zeta: f64) -> Self {
+            Self { omega, zeta }
+        }
+
+        /// The largest position error of `integrator` from q = 1 at rest over `outputs`
+        /// equal calls spanning [0, t_end].
+        pub fn sampled_error(
+            &self,
+            integrator: &mut impl Integrator<1>,
+            t_end: f64,
+            outputs: u32,
+        ) -> f64 {
+            let mut y = MotionState { q: [1.0], v: [0.0] };
+            let mut budget = u64::MAX;
+            let mut worst: f64 = 0.0;
+            for k in 1..=outputs {
+                let ta = f64::from(k - 1) * t_end / f64::from(outputs);
+                let tb = f64::from(k) * t_end / f64::from(outputs);
+                integrator
+                    .integrate(self, Leg::new(ta, tb, &mut y, &mut budget))
+                    .unwrap();
+                worst = worst.max((y.q[0] - self.exact(tb).0).abs());
+            }
+            worst
+        }
+
         /// Closed form for q(0) = 1, q̇(0) = 0 (underdamped).
         pub fn exact(&self, t: f64) -> (f64, f64) {
             let wd = self.omega * (1.0 - self.zeta * self.zeta).sqrt();

@@ -4,7 +4,7 @@
 use nalgebra::{Const, DimMin, SMatrix};
 use serde::{Deserialize, Serialize};
 
-use super::{Integrator, MotionState, SecondOrderSystem, SolverError, SolverStats};
+use super::{spend_step, Integrator, Leg, SecondOrderSystem, SolverError, SolverStats};
 
 /// Newmark's γ (average acceleration).
 pub const GAMMA: f64 = 0.5;
@@ -44,11 +44,9 @@ where
     fn integrate<S: SecondOrderSystem<N>>(
         &mut self,
         system: &S,
-        t0: f64,
-        t1: f64,
-        state: &mut MotionState<N>,
-        step_budget: &mut u64,
+        leg: Leg<N>,
     ) -> Result<(), SolverError> {
+        let (t0, t1, state) = (leg.t0, leg.t1, leg.state);
         let mut t = t0;
         let mut a = system.acceleration(t, &state.q, &state.v);
         self.stats.rhs_evaluations += 1;
@@ -65,13 +63,7 @@ where
                 t_next = t1;
             }
             let h = t_next - t;
-            if *step_budget == 0 {
-                return Err(SolverError::TooManySteps {
-                    time_reached: t,
-                    cap: 0,
-                });
-            }
-            *step_budget -= 1;
+            spend_step(leg.budget, t)?;
 
             let mut q_pred = state.q;
             let mut v_pred = state.v;
@@ -143,28 +135,15 @@ where
 mod tests {
     use super::*;
     use crate::test_problems::LinearOscillator;
+    use crate::MotionState;
 
     fn max_error(step: f64, osc: &LinearOscillator, t_end: f64) -> f64 {
-        let mut nm = Newmark::new(step);
-        let mut y = MotionState { q: [1.0], v: [0.0] };
-        let mut budget = u64::MAX;
-        let outputs = 10;
-        let mut err: f64 = 0.0;
-        for k in 1..=outputs {
-            let ta = (k - 1) as f64 * t_end / outputs as f64;
-            let tb = k as f64 * t_end / outputs as f64;
-            nm.integrate(osc, ta, tb, &mut y, &mut budget).unwrap();
-            err = err.max((y.q[0] - osc.exact(tb).0).abs());
-        }
-        err
+        osc.sampled_error(&mut Newmark::new(step), t_end, 10)
     }
 
     #[test]
     fn oscillator_converges_at_second_order() {
-        let osc = LinearOscillator {
-            omega: 2.0 * std::f64::consts::PI * 10.0,
-            zeta: 0.02,
-        };
+        let osc = LinearOscillator::new(2.0 * std::f64::consts::PI * 10.0, 0.02);
         let e1 = max_error(1e-3, &osc, 0.5);
         let e2 = max_error(5e-4, &osc, 0.5);
         let e3 = max_error(2.5e-4, &osc, 0.5);
@@ -175,33 +154,28 @@ mod tests {
         assert!(e3 < 1e-3, "{e3}");
     }
 
-    #[test]
-    fn last_substep_lands_on_the_interval_end() {
-        let osc = LinearOscillator {
-            omega: 5.0,
-            zeta: 0.0,
-        };
-        let mut nm = Newmark::new(1e-3);
+    /// Newmark with `step` over [0, t_end] in one call, from q = 1 at rest.
+    fn one_call(omega: f64, zeta: f64, step: f64, t_end: f64) -> (Newmark, f64) {
+        let osc = LinearOscillator::new(omega, zeta);
+        let mut nm = Newmark::new(step);
         let mut y = MotionState { q: [1.0], v: [0.0] };
         let mut budget = u64::MAX;
-        nm.integrate(&osc, 0.0, 0.01055, &mut y, &mut budget)
+        nm.integrate(&osc, Leg::new(0.0, t_end, &mut y, &mut budget))
             .unwrap();
+        (nm, (y.q[0] - osc.exact(t_end).0).abs())
+    }
+
+    #[test]
+    fn last_substep_lands_on_the_interval_end() {
+        let (nm, error) = one_call(5.0, 0.0, 1e-3, 0.01055);
         // 10 full steps and one of 0.55e-3 s.
         assert_eq!(nm.stats.steps, 11);
-        let (q, _) = osc.exact(0.01055);
-        assert!((y.q[0] - q).abs() < 1e-5);
+        assert!(error < 1e-5);
     }
 
     #[test]
     fn linear_problem_converges_in_one_newton_iteration_per_step() {
-        let osc = LinearOscillator {
-            omega: 50.0,
-            zeta: 0.1,
-        };
-        let mut nm = Newmark::new(1e-3);
-        let mut y = MotionState { q: [1.0], v: [0.0] };
-        let mut budget = u64::MAX;
-        nm.integrate(&osc, 0.0, 0.1, &mut y, &mut budget).unwrap();
+        let (nm, _) = one_call(50.0, 0.1, 1e-3, 0.1);
         // Newton on a linear residual: the first update is exact, the second confirms it.
         assert!(
             nm.stats.newton_iterations <= 2 * nm.stats.steps,

@@ -12,7 +12,7 @@ use super::slip::{knot_interval, KnotValues, SlipSegment};
 use super::{BearingParams, Inputs};
 use crate::solver::adaptive::{Adaptive, Tableau};
 use crate::solver::{
-    AdaptiveMemory, DormandPrince, DormandPrince853, Integrator, MotionState, Newmark,
+    AdaptiveMemory, DormandPrince, DormandPrince853, Integrator, Leg, MotionState, Newmark,
     SecondOrderSystem, SolverError, SolverStats,
 };
 
@@ -283,7 +283,9 @@ where
             SolverState::Adaptive853(dp) => {
                 integrate_between_events(dp, &system, &bearing, events, motion, piece_end, budget)
             }
-            SolverState::Newmark(nm) => nm.integrate(&system, at.time, piece_end, motion, budget),
+            SolverState::Newmark(nm) => {
+                nm.integrate(&system, Leg::new(at.time, piece_end, motion, budget))
+            }
             SolverState::PerRegime(r) => r.advance(
                 &system,
                 &bearing,
@@ -358,10 +360,10 @@ fn integrate_over<const N: usize, T: Tableau, S: SecondOrderSystem<N>>(
     }
     let mut t_a = bearing.start_time();
     for t_event in events {
-        integrator.integrate(system, t_a, t_event, motion, budget)?;
+        integrator.integrate(system, Leg::new(t_a, t_event, motion, budget))?;
         t_a = t_event;
     }
-    integrator.integrate(system, t_a, t_end, motion, budget)
+    integrator.integrate(system, Leg::new(t_a, t_end, motion, budget))
 }
 
 pub(super) fn memory_is_sane<const N: usize>(m: &AdaptiveMemory<N>) -> bool {
@@ -375,7 +377,7 @@ pub(super) fn memory_is_sane<const N: usize>(m: &AdaptiveMemory<N>) -> bool {
 mod tests {
     use super::*;
     use crate::model::{DefectLocation, HousingParams};
-    use nalgebra::SMatrix;
+    use crate::solver::Jacobian;
     use std::cell::RefCell;
 
     /// A system that records the times it is evaluated at.
@@ -389,12 +391,7 @@ mod tests {
             self.times.borrow_mut().push(t);
             self.inner.acceleration(t, q, v)
         }
-        fn acceleration_jacobian(
-            &self,
-            t: f64,
-            q: &[f64; N],
-            v: &[f64; N],
-        ) -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>) {
+        fn acceleration_jacobian(&self, t: f64, q: &[f64; N], v: &[f64; N]) -> Jacobian<N> {
             self.inner.acceleration_jacobian(t, q, v)
         }
         fn tolerance_weights(&self, k: usize) -> (f64, f64) {

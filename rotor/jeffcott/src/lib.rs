@@ -21,7 +21,10 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use solver::adaptive::AdaptiveSettings;
-use solver::{DormandPrince, Integrator, MotionState, SecondOrderSystem, SolverError, SolverStats};
+use solver::{
+    DormandPrince, Integrator, Jacobian, Leg, MotionState, SecondOrderSystem, SolverError,
+    SolverStats,
+};
 
 /// The default shaft speed \[rad/s\]: 1797 rpm, the CWRU test rig's speed at 0 hp (the
 /// bearing's default too).
@@ -294,12 +297,7 @@ impl SecondOrderSystem<2> for DiskEquations<'_> {
         ]
     }
 
-    fn acceleration_jacobian(
-        &self,
-        _t: f64,
-        _q: &[f64; 2],
-        _v: &[f64; 2],
-    ) -> (SMatrix<f64, 2, 2>, SMatrix<f64, 2, 2>) {
+    fn acceleration_jacobian(&self, _t: f64, _q: &[f64; 2], _v: &[f64; 2]) -> Jacobian<2> {
         let p = self.params;
         let k = -p.shaft_stiffness / p.disk_mass;
         let c = -p.shaft_damping / p.disk_mass;
@@ -474,9 +472,8 @@ impl JeffcottRotor {
             shaft_angle_at_t0: self.shaft_angle,
         };
         let mut budget = self.settings.max_steps_per_advance;
-        let result =
-            self.solver
-                .integrate(&equations, self.time, t_end, &mut self.disk, &mut budget);
+        let leg = Leg::new(self.time, t_end, &mut self.disk, &mut budget);
+        let result = self.solver.integrate(&equations, leg);
         let reached = match &result {
             Ok(()) => t_end,
             Err(e) => e.time_reached(),
