@@ -115,15 +115,17 @@ impl Interface {
     ) -> Result<Interface, SpecError> {
         let checked = spec::check(spec::parse(spec_text)?)?;
         let tool = generation_tool(crate_name, version, checked.spec.variable.len());
-        let unguided = xml::model_description_xml(&checked, version, &tool, "");
-        let guid = guid_of(&unguided);
-        let model_description = xml::model_description_xml(&checked, version, &tool, &guid);
+        // Each version's token is the hash of its XML written with an empty token.
+        let tokened = |fmi: &xml::FmiVersion| {
+            let token = guid_of(&xml::model_description_xml(
+                &checked, fmi, version, &tool, "",
+            ));
+            let xml = xml::model_description_xml(&checked, fmi, version, &tool, &token);
+            (token, xml)
+        };
+        let (guid, model_description) = tokened(&xml::FMI_2_0);
+        let (instantiation_token, model_description_fmi3) = tokened(&fmi3::FMI_3_0);
         let documentation = html::documentation_html(&checked, template, version, &guid)?;
-        // The FMI 3.0 token is made the same way, from the FMI 3.0 text.
-        let untokened = fmi3::model_description_xml(&checked, version, &tool, "");
-        let instantiation_token = guid_of(&untokened);
-        let model_description_fmi3 =
-            fmi3::model_description_xml(&checked, version, &tool, &instantiation_token);
         Ok(Interface {
             checked,
             guid,

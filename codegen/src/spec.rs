@@ -101,7 +101,7 @@ impl VariableSpec {
         )
     }
 
-    /// The `initial` attribute, where FMI 2.0 allows one (never for inputs).
+    /// The `initial` attribute, where FMI 2.0 and 3.0 allow one (never for inputs).
     pub fn initial(&self) -> Option<&'static str> {
         match self.causality {
             Causality::Parameter => Some("exact"),

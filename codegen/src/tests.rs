@@ -1,14 +1,12 @@
-//! The generator on a small spec written here and on the two models' real files.
+//! The generator on small specs written here and on the two models' real files.
 
 use super::*;
 
 const TEMPLATE: &str =
     "{{style}} {{model_description}} {{version}} {{guid}} {{default_experiment}}\n{{interface}}\n";
 
-/// A spec with one of each causality; `extra` is appended to the last variable's table.
-fn spec(extra: &str) -> String {
-    format!(
-        r#"
+/// The `[model]` table of the specs here.
+const MODEL: &str = r#"
 [model]
 name = "m"
 identifier = "m"
@@ -20,7 +18,12 @@ start = 0.0
 stop = 1.0
 step = 0.001
 tolerance = 1e-6
-[[unit]]
+"#;
+
+/// A spec with one of each causality; `extra` is appended to the last variable's table.
+fn spec(extra: &str) -> String {
+    format!(
+        r#"{MODEL}[[unit]]
 name = "m"
 base = {{ m = 1 }}
 display = [{{ name = "mm", factor = 1000.0 }}]
@@ -58,6 +61,51 @@ description = "a position"
     )
 }
 
+/// A spec with an array (FMI 3.0 only) sized by a parameter; `extra` is appended.
+fn array_spec(extra: &str) -> String {
+    format!(
+        r#"{MODEL}[[unit]]
+name = "N"
+base = {{ kg = 1, m = 1, s = -2 }}
+[[variable]]
+name = "count"
+vr = 2
+type = "Integer"
+causality = "parameter"
+variability = "fixed"
+start = 3
+min = 1
+max = 8
+description = "how many"
+[[variable]]
+name = "forces"
+vr = 3
+type = "Real"
+causality = "output"
+variability = "continuous"
+unit = "N"
+dimension = "count"
+description = "one force each"
+[[variable]]
+name = "on"
+vr = 4
+type = "Boolean"
+causality = "parameter"
+variability = "fixed"
+start = true
+description = "a switch"
+{extra}
+"#
+    )
+}
+
+/// Asserts that `text` contains each of `parts`, naming the first one it lacks.
+fn assert_contains(text: &str, parts: &[&str]) {
+    for part in parts {
+        assert!(text.contains(part), "no {part:?} in:\n{text}");
+    }
+}
+
 fn generate(spec_text: &str) -> Result<Interface, SpecError> {
     Interface::from_text(spec_text, TEMPLATE, "testcrate", "1.2.3")
 }
@@ -72,15 +120,18 @@ fn the_xml_has_every_variable_the_structure_and_names_the_generating_crate() {
     let xml = &interface.model_description;
     assert!(xml.starts_with("<?xml version=\"1.0\" encoding=\"UTF-8\"?>"));
     assert_eq!(xml.matches("<ScalarVariable").count(), 3);
-    assert!(xml.contains(
-        "generationTool=\"testcrate 1.2.3 (codegen, from modelDescription/variables.toml, 3 variables)\""
-    ));
-    assert!(xml.contains("<Integer min=\"0\" max=\"10\" start=\"3\"/>"));
-    assert!(xml.contains("<Real unit=\"m\" displayUnit=\"mm\" min=\"0.0\" start=\"0.5\"/>"));
-    assert!(xml.contains("initial=\"exact\""));
-    assert!(xml.contains("<Outputs>\n      <Unknown index=\"3\"/>"));
-    assert!(xml.contains("<BaseUnit m=\"1\"/>"));
-    assert!(xml.contains(&format!("guid=\"{}\"", interface.guid)));
+    assert_contains(
+        xml,
+        &[
+            "generationTool=\"testcrate 1.2.3 (codegen, from modelDescription/variables.toml, 3 variables)\"",
+            "<Integer min=\"0\" max=\"10\" start=\"3\"/>",
+            "<Real unit=\"m\" displayUnit=\"mm\" min=\"0.0\" start=\"0.5\"/>",
+            "initial=\"exact\"",
+            "<Outputs>\n      <Unknown index=\"3\"/>",
+            "<BaseUnit m=\"1\"/>",
+            &format!("guid=\"{}\"", interface.guid),
+        ],
+    );
     assert_eq!(xml.matches("<Category ").count(), 6);
 }
 
@@ -113,16 +164,39 @@ fn the_documentation_fills_every_placeholder() {
 }
 
 #[test]
-fn the_rust_code_has_a_constant_per_variable_and_the_table() {
-    let interface = generate(&spec("")).unwrap();
-    let code = rust::rust_code(&interface.checked, &interface.guid, Path::new("/out/m"));
-    assert!(code.contains("pub const LENGTH: ::fmu_core::ValueReference = 1;"));
-    assert!(code.contains("pub const POSITION: ::fmu_core::ValueReference = 3;"));
-    assert!(code.contains("pub static VARIABLES: [::fmu_core::Variable; 3] = ["));
-    assert!(code.contains("causality: ::fmu_core::Causality::Input"));
-    assert!(code.contains("start: ::fmu_core::Start::Integer(3)"));
-    assert!(code.contains("include_str!(\"/out/m/modelDescription.xml\")"));
-    assert!(code.contains(&format!("pub const GUID: &str = {:?};", interface.guid)));
+fn the_rust_code_has_a_constant_per_variable_and_each_versions_table() {
+    let dir = Path::new("/out/m");
+    let scalars = generate(&spec("")).unwrap();
+    let arrays = generate(&array_spec("")).unwrap();
+    let guid = format!("pub const GUID: &str = {:?};", scalars.guid);
+    let expected: [(String, &[&str]); 2] = [
+        (
+            rust::rust_code(&scalars.checked, &scalars.guid, dir),
+            &[
+                "pub const LENGTH: ::fmu_core::ValueReference = 1;",
+                "pub const POSITION: ::fmu_core::ValueReference = 3;",
+                "pub static VARIABLES: [::fmu_core::Variable; 3] = [",
+                "causality: ::fmu_core::Causality::Input",
+                "start: ::fmu_core::Start::Integer(3)",
+                "include_str!(\"/out/m/modelDescription.xml\")",
+                &guid,
+            ],
+        ),
+        // FMI 3.0: time first, the structural parameter, the array with its dimension.
+        (
+            fmi3::rust_code(&arrays.checked, &arrays.instantiation_token, dir),
+            &[
+                "pub static FMI3_VARIABLES: [::fmi3::Variable; 4]",
+                "name: \"time\", value_reference: 0, kind: ::fmi3::Kind::Float64, causality: ::fmi3::Causality::Independent",
+                "name: \"count\", value_reference: 2, kind: ::fmi3::Kind::UInt64, causality: ::fmi3::Causality::StructuralParameter",
+                "name: \"forces\", value_reference: 3, kind: ::fmi3::Kind::Float64, causality: ::fmi3::Causality::Output, variability: ::fmi3::Variability::Continuous, has_start: false, min: None, max: None, dimension: Some(2)",
+                "include_str!(\"/out/m/modelDescription-fmi3.xml\")",
+            ],
+        ),
+    ];
+    for (code, parts) in expected {
+        assert_contains(&code, parts);
+    }
 }
 
 #[test]
@@ -185,4 +259,67 @@ fn the_models_own_specs_pass_and_name_their_crates() {
             .model_description
             .contains(&format!("generationTool=\"{crate_name} 0.1.0 (codegen")));
     }
+}
+
+// FMI 3.0
+
+#[test]
+fn fmi3_xml_has_time_the_structural_parameter_and_the_array() {
+    let i = generate(&array_spec("")).unwrap();
+    assert_contains(
+        &i.model_description_fmi3,
+        &[
+            r#"fmiVersion="3.0""#,
+            &format!(r#"instantiationToken="{}""#, i.instantiation_token),
+            r#"<Float64 name="time" valueReference="0" description="Simulation time" causality="independent" variability="continuous" unit="s"/>"#,
+            r#"<UInt64 name="count" valueReference="2" description="how many" causality="structuralParameter" variability="fixed" initial="exact" min="1" max="8" start="3"/>"#,
+            r#"<Dimension valueReference="2"/>"#,
+            r#"<Boolean name="on""#,
+            r#"<Output valueReference="3"/>"#,
+            r#"<InitialUnknown valueReference="3"/>"#,
+            r#"canHandleVariableCommunicationStepSize="true""#,
+        ],
+    );
+    // FMI 2.0 has no arrays: the array is left out, the size stays a parameter.
+    let fmi2 = &i.model_description;
+    assert!(!fmi2.contains("forces"));
+    assert!(fmi2.contains(
+        r#"name="count" valueReference="2" description="how many" causality="parameter""#
+    ));
+    assert!(fmi2.contains("<!-- index 2 -->") && !fmi2.contains("<!-- index 3 -->"));
+}
+
+#[test]
+fn the_token_is_the_hash_of_the_untokened_fmi3_xml() {
+    let i = generate(&array_spec("")).unwrap();
+    let untokened = i.model_description_fmi3.replace(&i.instantiation_token, "");
+    assert_eq!(guid_of(&untokened), i.instantiation_token);
+    assert_ne!(i.instantiation_token, i.guid);
+}
+
+#[test]
+fn bad_arrays_and_value_reference_0_are_refused() {
+    let with_array = |dimension: &str| {
+        array_spec(&format!(
+            "[[variable]]\nname = \"more\"\nvr = 5\ntype = \"Real\"\ncausality = \"output\"\nvariability = \"continuous\"\ndimension = \"{dimension}\"\ndescription = \"x\"\n"
+        ))
+    };
+    let e = generate(&with_array("nothing")).unwrap_err();
+    assert_eq!(e.problem, "dimension nothing is not a variable");
+    let e = generate(&with_array("on")).unwrap_err();
+    assert!(
+        e.problem.contains("must be a fixed Integer parameter"),
+        "{e}"
+    );
+    let e = generate(&array_spec("").replace("vr = 4", "vr = 0")).unwrap_err();
+    assert_eq!(e.subject, "variable on");
+    assert!(e.problem.contains("value reference 0"));
+    let input_array = array_spec("").replace(
+        "causality = \"output\"",
+        "causality = \"input\"\nstart = 1.0",
+    );
+    assert!(generate(&input_array)
+        .unwrap_err()
+        .problem
+        .contains("only Real outputs can be arrays"));
 }

@@ -7,6 +7,11 @@ pub fn real(x: f64) -> String {
     format!("{x:?}")
 }
 
+/// `Some(x)` or `None` as Rust source, `x` as [`real`] writes it.
+pub fn optional_real(x: Option<f64>) -> String {
+    x.map_or("None".to_string(), |x| format!("Some({})", real(x)))
+}
+
 /// A start value's attribute text; `None` for [`Start::None`].
 pub fn start_text(s: Start) -> Option<String> {
     match s {

@@ -1,5 +1,7 @@
-//! modelDescription.xml (FMI 2.0 Co-Simulation), written with quick-xml: one function per
-//! top-level element.
+//! modelDescription.xml, written with quick-xml, one function per top-level element: what FMI
+//! 2.0 and FMI 3.0 write the same way (the root element, `<CoSimulation>`, the units, the log
+//! categories, the default experiment, a variable's attributes), and FMI 2.0's variables and
+//! model structure. A version is a [`FmiVersion`]: [`FMI_2_0`] here, [`crate::fmi3::FMI_3_0`].
 
 use std::io;
 
@@ -11,41 +13,84 @@ use quick_xml::Writer;
 use crate::spec::{Checked, UnitSpec, VariableSpec, BASE_UNITS};
 use crate::text::{limit_text, real, start_text};
 
-type XmlWriter = Writer<Vec<u8>>;
+/// What the XML is written with.
+pub type XmlWriter = Writer<Vec<u8>>;
 
-/// The XML; `guid` empty for the text whose hash becomes the GUID. `generation_tool` names the
-/// crate and version that generated it.
+/// What one FMI version writes differently.
+pub struct FmiVersion {
+    /// The `fmiVersion` attribute.
+    pub fmi_version: &'static str,
+    /// The attribute that holds the token the binary checks (`guid`, `instantiationToken`).
+    pub token_attribute: &'static str,
+    /// Attributes of the root element after `variableNamingConvention`.
+    pub more_attributes: &'static [(&'static str, &'static str)],
+    /// The attributes of `<CoSimulation>` after `modelIdentifier`: the capabilities.
+    pub capabilities: &'static [(&'static str, &'static str)],
+    /// Writes `<ModelVariables>` and `<ModelStructure>`.
+    pub variables: fn(&mut XmlWriter, &Checked) -> io::Result<()>,
+}
+
+/// FMI 2.0: the GUID, no event indicators; Co-Simulation with variable steps and FMU states,
+/// nothing else.
+pub const FMI_2_0: FmiVersion = FmiVersion {
+    fmi_version: "2.0",
+    token_attribute: "guid",
+    more_attributes: &[("numberOfEventIndicators", "0")],
+    capabilities: &[
+        ("needsExecutionTool", "false"),
+        ("canHandleVariableCommunicationStepSize", "true"),
+        ("canInterpolateInputs", "false"),
+        ("maxOutputDerivativeOrder", "0"),
+        ("canRunAsynchronuously", "false"),
+        ("canBeInstantiatedOnlyOncePerProcess", "false"),
+        ("canNotUseMemoryManagementFunctions", "true"),
+        ("canGetAndSetFMUstate", "true"),
+        ("canSerializeFMUstate", "true"),
+        ("providesDirectionalDerivative", "false"),
+    ],
+    variables: |w, checked| {
+        model_variables(w, &checked.spec.variable, &checked.starts)?;
+        model_structure(w, &checked.spec.variable)
+    },
+};
+
+/// The modelDescription.xml of version `fmi`; `token` empty for the text whose hash becomes the
+/// token (the GUID). `generation_tool` names the crate and version that generated it.
 pub fn model_description_xml(
     checked: &Checked,
+    fmi: &FmiVersion,
     version: &str,
     generation_tool: &str,
-    guid: &str,
+    token: &str,
 ) -> String {
     let m = &checked.spec.model;
+    let mut attributes = vec![
+        ("fmiVersion", fmi.fmi_version),
+        ("modelName", m.name.as_str()),
+        (fmi.token_attribute, token),
+        ("description", m.description.as_str()),
+        ("author", m.author.as_str()),
+        ("version", version),
+        ("license", m.license.as_str()),
+        ("generationTool", generation_tool),
+        ("variableNamingConvention", "flat"),
+    ];
+    attributes.extend_from_slice(fmi.more_attributes);
     let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
     let written = w
         .write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))
         .and_then(|()| {
             w.create_element("fmiModelDescription")
-                .with_attributes([
-                    ("fmiVersion", "2.0"),
-                    ("modelName", m.name.as_str()),
-                    ("guid", guid),
-                    ("description", m.description.as_str()),
-                    ("author", m.author.as_str()),
-                    ("version", version),
-                    ("license", m.license.as_str()),
-                    ("generationTool", generation_tool),
-                    ("variableNamingConvention", "flat"),
-                    ("numberOfEventIndicators", "0"),
-                ])
+                .with_attributes(attributes)
                 .write_inner_content(|w| {
-                    co_simulation(w, &m.identifier)?;
+                    w.create_element("CoSimulation")
+                        .with_attribute(("modelIdentifier", m.identifier.as_str()))
+                        .with_attributes(fmi.capabilities.iter().copied())
+                        .write_empty()?;
                     unit_definitions(w, &checked.spec.unit)?;
                     log_categories(w)?;
                     default_experiment(w, checked)?;
-                    model_variables(w, &checked.spec.variable, &checked.starts)?;
-                    model_structure(w, &checked.spec.variable)
+                    (fmi.variables)(w, checked)
                 })
                 .map(|_| ())
         });
@@ -55,27 +100,50 @@ pub fn model_description_xml(
     xml
 }
 
-/// The capabilities: Co-Simulation, variable steps, FMU states, nothing else.
-fn co_simulation(w: &mut XmlWriter, identifier: &str) -> io::Result<()> {
-    w.create_element("CoSimulation")
-        .with_attributes([
-            ("modelIdentifier", identifier),
-            ("needsExecutionTool", "false"),
-            ("canHandleVariableCommunicationStepSize", "true"),
-            ("canInterpolateInputs", "false"),
-            ("maxOutputDerivativeOrder", "0"),
-            ("canRunAsynchronuously", "false"),
-            ("canBeInstantiatedOnlyOncePerProcess", "false"),
-            ("canNotUseMemoryManagementFunctions", "true"),
-            ("canGetAndSetFMUstate", "true"),
-            ("canSerializeFMUstate", "true"),
-            ("providesDirectionalDerivative", "false"),
-        ])
-        .write_empty()?;
-    Ok(())
+/// The attributes FMI 2.0 and 3.0 give a variable itself, in their order: name, valueReference,
+/// description, causality (its text given: FMI 3.0 has structural parameters), variability and,
+/// where allowed, initial.
+pub(crate) fn variable_attributes(
+    v: &VariableSpec,
+    causality: String,
+) -> Vec<(&'static str, String)> {
+    let mut attributes = vec![
+        ("name", v.name.clone()),
+        ("valueReference", v.vr.to_string()),
+        ("description", v.description.clone()),
+        ("causality", causality),
+        ("variability", v.variability.to_string()),
+    ];
+    attributes.extend(v.initial().map(|initial| ("initial", initial.to_string())));
+    attributes
 }
 
-pub(crate) fn unit_definitions(w: &mut XmlWriter, units: &[UnitSpec]) -> io::Result<()> {
+/// The attributes of a variable's value, those it has: unit, displayUnit, min, max and start
+/// (FMI 2.0 writes them on the type element inside `<ScalarVariable>`, FMI 3.0 on the variable).
+pub(crate) fn value_attributes(v: &VariableSpec, start: Start) -> Vec<(&'static str, String)> {
+    let optional = [
+        ("unit", v.unit.clone()),
+        ("displayUnit", v.display_unit.clone()),
+        ("min", v.min.map(|x| limit_text(v.kind, x))),
+        ("max", v.max.map(|x| limit_text(v.kind, x))),
+        ("start", start_text(start)),
+    ];
+    optional
+        .into_iter()
+        .filter_map(|(name, value)| value.map(|value| (name, value)))
+        .collect()
+}
+
+/// `attributes` as quick-xml takes them.
+pub(crate) fn borrowed<'a>(
+    attributes: &'a [(&'static str, String)],
+) -> impl Iterator<Item = (&'a str, &'a str)> + 'a {
+    attributes
+        .iter()
+        .map(|(name, value)| (*name, value.as_str()))
+}
+
+fn unit_definitions(w: &mut XmlWriter, units: &[UnitSpec]) -> io::Result<()> {
     w.create_element("UnitDefinitions")
         .write_inner_content(|w| {
             for unit in units {
@@ -120,7 +188,7 @@ fn unit_element(w: &mut XmlWriter, unit: &UnitSpec) -> io::Result<()> {
     Ok(())
 }
 
-pub(crate) fn log_categories(w: &mut XmlWriter) -> io::Result<()> {
+fn log_categories(w: &mut XmlWriter) -> io::Result<()> {
     w.create_element("LogCategories").write_inner_content(|w| {
         for c in LOG_CATEGORIES {
             w.create_element("Category")
@@ -132,7 +200,7 @@ pub(crate) fn log_categories(w: &mut XmlWriter) -> io::Result<()> {
     Ok(())
 }
 
-pub(crate) fn default_experiment(w: &mut XmlWriter, checked: &Checked) -> io::Result<()> {
+fn default_experiment(w: &mut XmlWriter, checked: &Checked) -> io::Result<()> {
     let e = &checked.spec.model.default_experiment;
     let (start, stop, tolerance, step) =
         (real(e.start), real(e.stop), real(e.tolerance), real(e.step));
@@ -168,41 +236,14 @@ fn model_variables(
 }
 
 fn scalar_variable(w: &mut XmlWriter, v: &VariableSpec, start: Start) -> io::Result<()> {
-    let vr = v.vr.to_string();
-    let causality = v.causality.to_string();
-    let variability = v.variability.to_string();
-    let mut attributes = vec![
-        ("name", v.name.as_str()),
-        ("valueReference", vr.as_str()),
-        ("description", v.description.as_str()),
-        ("causality", causality.as_str()),
-        ("variability", variability.as_str()),
-    ];
-    if let Some(initial) = v.initial() {
-        attributes.push(("initial", initial));
-    }
-    let min = v.min.map(|x| limit_text(v.kind, x));
-    let max = v.max.map(|x| limit_text(v.kind, x));
-    let start = start_text(start);
-    let mut type_attributes: Vec<(&str, &str)> = Vec::new();
-    let optional = [
-        ("unit", v.unit.as_deref()),
-        ("displayUnit", v.display_unit.as_deref()),
-        ("min", min.as_deref()),
-        ("max", max.as_deref()),
-        ("start", start.as_deref()),
-    ];
-    for (name, value) in optional {
-        if let Some(value) = value {
-            type_attributes.push((name, value));
-        }
-    }
+    let attributes = variable_attributes(v, v.causality.to_string());
+    let type_attributes = value_attributes(v, start);
     let kind = v.kind.to_string();
     w.create_element("ScalarVariable")
-        .with_attributes(attributes)
+        .with_attributes(borrowed(&attributes))
         .write_inner_content(|w| {
             w.create_element(kind.as_str())
-                .with_attributes(type_attributes)
+                .with_attributes(borrowed(&type_attributes))
                 .write_empty()?;
             Ok(())
         })?;
