@@ -3,73 +3,46 @@
 use std::io::Write;
 use std::path::Path;
 
+use bearing::fmu::variables::VARIABLES;
 use bearing::model::BearingParams;
 use bearing::model::{characteristic_frequencies, rad_per_s_to_rpm, CharacteristicFrequencies};
 use bearing::signal::{amplitude_spectrum, envelope_spectrum, Spectrum, Statistics};
+use fmu_core::Causality;
 use serde::Serialize;
 
 use crate::error::CliError;
 use crate::plot::{draw_figure, min_max_decimated, spectrum_points, Marker, Panel, Series};
 use crate::run::{Recording, RunSpec};
 
-/// Column names of signal.csv: time, then every output of MODEL.md section 12, in SI units.
-pub const SIGNAL_COLUMNS: [&str; 22] = [
-    "time",
-    "x",
-    "y",
-    "vx",
-    "vy",
-    "ax",
-    "ay",
-    "contact_force_x",
-    "contact_force_y",
-    "contact_force",
-    "max_ball_load",
-    "loaded_balls",
-    "defect_excitation",
-    "shaft_angle",
-    "cage_angle",
-    "bpfi",
-    "bpfo",
-    "ftf",
-    "bsf",
-    "housing_x",
-    "housing_y",
-    "sensor_acceleration",
-];
+/// The outputs of the FMI variable table (MODEL.md section 12), in its order: the columns of
+/// signal.csv after `time`, each the [`Outputs`](bearing::model::Outputs) field of that name.
+pub fn output_names() -> Vec<&'static str> {
+    VARIABLES
+        .iter()
+        .filter(|v| v.causality == Causality::Output)
+        .map(|v| v.name)
+        .collect()
+}
 
-/// Writes the recording as CSV (floats in shortest round-trip exponent notation).
+/// Writes the recording as CSV: `time`, then every output in SI units (floats in shortest
+/// round-trip exponent notation, `loaded_balls` as an integer).
 pub fn write_signal_csv(path: &Path, recording: &Recording) -> Result<(), CliError> {
     let io = |e| CliError::io(path, e);
     let mut out = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
-    writeln!(out, "{}", SIGNAL_COLUMNS.join(",")).map_err(io)?;
+    let names = output_names();
+    writeln!(out, "time,{}", names.join(",")).map_err(io)?;
     for (t, o) in recording.time.iter().zip(&recording.outputs) {
-        writeln!(
-            out,
-            "{t:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
-            o.x,
-            o.y,
-            o.vx,
-            o.vy,
-            o.ax,
-            o.ay,
-            o.contact_force_x,
-            o.contact_force_y,
-            o.contact_force,
-            o.max_ball_load,
-            o.loaded_balls,
-            o.defect_excitation,
-            o.shaft_angle,
-            o.cage_angle,
-            o.bpfi,
-            o.bpfo,
-            o.ftf,
-            o.bsf,
-            o.housing_x,
-            o.housing_y,
-            o.sensor_acceleration
-        )
-        .map_err(io)?;
+        // the fields by name, through serde (TOML keeps NaN and inf, JSON would not)
+        let fields = toml::Table::try_from(o).expect("Outputs is a table of numbers");
+        write!(out, "{t:e}").map_err(io)?;
+        for name in &names {
+            match &fields[*name] {
+                toml::Value::Integer(count) => write!(out, ",{count}"),
+                value => write!(out, ",{:e}", value.as_float().expect("a number")),
+            }
+            .map_err(io)?;
+        }
+        writeln!(out).map_err(io)?;
     }
     out.flush().map_err(io)
 }
@@ -352,5 +325,25 @@ fn statistics_report(
             tolerance: spec.settings.tolerance,
             params: spec.params,
         },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A new FMI output without an `Outputs` field of its name fails here, not in a user's run.
+    #[test]
+    fn every_output_of_the_variable_table_is_a_field_of_outputs() {
+        let fields = toml::Table::try_from(bearing::model::Outputs::default()).unwrap();
+        let names = output_names();
+        assert_eq!(names.len(), fields.len(), "{names:?}");
+        for name in names {
+            assert!(
+                fields[name].is_float() || name == "loaded_balls",
+                "{name}: {:?}",
+                fields.get(name)
+            );
+        }
     }
 }
