@@ -40,7 +40,6 @@ pub use fmu_core::{
 };
 
 /// With the cargo feature `panic-test`, fmi2SetReal of this value (to any Real variable) and
-/// fmi2DoStep with its absolute value as the step size panic on purpose, so tests can show that
-/// the panic guard turns a panic into fmi2Error with the panic's text in the log. Without the
-/// feature it is an ordinary (tiny) number.
-pub const PANIC_TEST_VALUE: f64 = -1.234_567_89e-300;
+/// fmi2DoStep with its absolute value as the step size panic on purpose (see
+/// [`fmu_core::PANIC_TEST_VALUE`]).
+pub use fmu_core::PANIC_TEST_VALUE;

@@ -1,87 +1,37 @@
-//! Logging through the host's callback. The message is always passed as the argument of a `"%s"`
-//! format, never as the format itself (a `%` in a value or a path must not be read as a
-//! conversion). Messages with a status other than fmi2OK explain that status and are always
-//! sent; fmi2OK messages are debug messages, sent only for the categories fmi2SetDebugLogging
-//! (or loggingOn in fmi2Instantiate) enabled.
+//! The FMI 2.0 call of the host's logger. The message is always passed as the argument of a
+//! `"%s"` format, never as the format itself (a `%` in a value or a path must not be read as a
+//! conversion). Which messages are sent is decided by the shared [`fmu_core::logging::Logger`].
 
-use std::ffi::{CStr, CString};
+use std::ffi::CStr;
 
-use fmu_core::categories::{LogCategory, LOG_CATEGORIES};
+use fmu_core::categories::LogCategory;
+use fmu_core::logging::{c_string, LogSink};
+use fmu_core::Status;
 
 use crate::types::{fmi2CallbackLogger, fmi2ComponentEnvironment, fmi2Status};
 
-/// The host's logger and this instance's debug-logging settings.
+/// An instance's logger: the shared debug-category filter over the host's callback.
+pub type Logger = fmu_core::logging::Logger<HostLogger>;
+
+/// The host's fmi2CallbackLogger and its environment, from fmi2Instantiate.
 #[derive(Debug)]
-pub struct Logger {
-    callback: fmi2CallbackLogger,
-    environment: fmi2ComponentEnvironment,
-    instance_name: CString,
-    debug: [bool; LOG_CATEGORIES.len()],
+pub struct HostLogger {
+    pub callback: fmi2CallbackLogger,
+    pub environment: fmi2ComponentEnvironment,
 }
 
 // The environment pointer is opaque to the FMU and only handed back to the host's callback; the
 // host owns its thread-safety (FMI 2.0: one instance is never called from two threads at once).
-unsafe impl Send for Logger {}
+unsafe impl Send for HostLogger {}
 
-/// Text as a C string; an interior NUL (never produced by this FMU's messages) becomes '?'.
-pub fn c_string(text: &str) -> CString {
-    CString::new(text.replace('\0', "?")).unwrap_or_default()
-}
-
-impl Logger {
-    /// A logger for one instance; `logging_on` enables every debug category.
-    pub fn new(
-        callback: fmi2CallbackLogger,
-        environment: fmi2ComponentEnvironment,
-        instance_name: &str,
-        logging_on: bool,
-    ) -> Logger {
-        Logger {
-            callback,
-            environment,
-            instance_name: c_string(instance_name),
-            debug: [logging_on; LOG_CATEGORIES.len()],
-        }
-    }
-
-    /// Whether a debug (fmi2OK) message of this category would be sent.
-    pub fn enabled(&self, category: LogCategory) -> bool {
-        LOG_CATEGORIES
-            .iter()
-            .position(|c| *c == category)
-            .is_some_and(|i| self.debug[i])
-    }
-
-    /// fmi2SetDebugLogging: `categories` empty means all. Returns the names it does not know.
-    pub fn set_debug_logging(&mut self, logging_on: bool, categories: &[&str]) -> Vec<String> {
-        if categories.is_empty() {
-            self.debug = [logging_on; LOG_CATEGORIES.len()];
-            return Vec::new();
-        }
-        if logging_on {
-            // "only debug messages according to the categories argument shall be output"
-            self.debug = [false; LOG_CATEGORIES.len()];
-        }
-        let mut unknown = Vec::new();
-        for name in categories {
-            match LOG_CATEGORIES.iter().position(|c| c.name == *name) {
-                Some(i) => self.debug[i] = logging_on,
-                None => unknown.push((*name).to_string()),
-            }
-        }
-        unknown
-    }
-
-    /// Sends one message (status messages always, debug messages if their category is on).
-    pub fn log(&self, status: fmi2Status, category: LogCategory, message: &str) {
-        if status == fmi2Status::fmi2OK && !self.enabled(category) {
-            return;
-        }
+impl LogSink for HostLogger {
+    fn send(&self, instance_name: &str, status: Status, category: LogCategory, message: &str) {
+        let name = c_string(instance_name);
         send(
             self.callback,
             self.environment,
-            &self.instance_name,
-            status,
+            &name,
+            status.into(),
             category,
             message,
         );

@@ -5,6 +5,8 @@
 
 use std::fmt;
 
+use fmu_core::machine::{Function, Lifecycle};
+
 /// The state of one instance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(u16)]
@@ -36,9 +38,10 @@ impl MachineState {
             MachineState::Error => "error",
         }
     }
+}
 
-    /// All states, for tests and the serialized form.
-    pub const ALL: [MachineState; 6] = [
+impl Lifecycle for MachineState {
+    const ALL: &'static [MachineState] = &[
         MachineState::Instantiated,
         MachineState::InitializationMode,
         MachineState::StepComplete,
@@ -46,15 +49,20 @@ impl MachineState {
         MachineState::Terminated,
         MachineState::Error,
     ];
+    const INSTANTIATED: MachineState = MachineState::Instantiated;
+    const INITIALIZATION_MODE: MachineState = MachineState::InitializationMode;
+    const STEP_MODE: MachineState = MachineState::StepComplete;
+    const TERMINATED: MachineState = MachineState::Terminated;
+    // fmi2Terminated is then true, and stepFailed allows no further fmi2DoStep.
+    const STEP_FAILED: Option<MachineState> = Some(MachineState::StepFailed);
+    const AFTER_ERROR: MachineState = MachineState::Error;
 
-    /// The bit of this state in a [`Call`] mask.
-    pub fn bit(self) -> u16 {
-        self as u16
+    fn name(self) -> &'static str {
+        MachineState::name(self)
     }
 
-    /// Inverse of [`MachineState::bit`].
-    pub fn from_bit(bit: u16) -> Option<MachineState> {
-        MachineState::ALL.into_iter().find(|s| s.bit() == bit)
+    fn bit(self) -> u16 {
+        self as u16
     }
 }
 
@@ -108,9 +116,12 @@ pub enum Call {
     GetStringStatus,
 }
 
-impl Call {
-    /// The C function's name, for log messages.
-    pub fn name(self) -> &'static str {
+impl Function for Call {
+    type State = MachineState;
+
+    const NEVER_ALLOWED: &'static str = "none (no asynchronous step can be in progress)";
+
+    fn name(self) -> &'static str {
         match self {
             Call::SetDebugLogging => "fmi2SetDebugLogging",
             Call::FreeInstance => "fmi2FreeInstance",
@@ -146,8 +157,7 @@ impl Call {
         }
     }
 
-    /// The states this function may be called in.
-    pub fn mask(self) -> u16 {
+    fn mask(self) -> u16 {
         match self {
             Call::SetDebugLogging | Call::FreeInstance | Call::Reset => ANY,
             Call::SetupExperiment | Call::EnterInitializationMode => INSTANTIATED,
@@ -180,33 +190,6 @@ impl Call {
             | Call::GetBooleanStatus
             | Call::GetStringStatus => STEP_COMPLETE | STEP_FAILED | TERMINATED,
         }
-    }
-
-    /// Whether this function may be called in `state`.
-    pub fn allowed_in(self, state: MachineState) -> bool {
-        self.mask() & state.bit() != 0
-    }
-
-    /// The states this function may be called in, for messages.
-    pub fn allowed_states(self) -> String {
-        let names: Vec<&str> = MachineState::ALL
-            .into_iter()
-            .filter(|s| self.allowed_in(*s))
-            .map(MachineState::name)
-            .collect();
-        if names.is_empty() {
-            "none (no asynchronous step can be in progress)".into()
-        } else {
-            names.join(", ")
-        }
-    }
-}
-
-/// The fault of a call the state machine does not allow in `state`.
-pub fn illegal_call(call: Call, state: MachineState) -> fmu_core::Fault {
-    fmu_core::Fault::IllegalCall {
-        state: state.name(),
-        allowed: call.allowed_states(),
     }
 }
 
@@ -247,7 +230,7 @@ mod tests {
             Call::CancelStep.allowed_states(),
             "none (no asynchronous step can be in progress)"
         );
-        for s in MachineState::ALL {
+        for s in MachineState::ALL.iter().copied() {
             assert_eq!(MachineState::from_bit(s.bit()), Some(s));
         }
     }

@@ -18,29 +18,27 @@
 //! the same way. There is no global state: every instance owns all its data.
 //!
 //! Files: [`types`] (C types), [`machine`] (states and per-function masks), [`variable`] (the
-//! FMI 3.0 variable table and its rules), [`error`], [`logging`], [`model`] (the FMI 3.0 part of
-//! the model trait), [`instance`] (lifecycle), [`state`] (FMU states and their bytes), [`api`]
-//! (the C-ABI functions, generic), [`export`] (the macro), [`shared`] (what the FMI 2.0 glue
-//! provides).
+//! FMI 3.0 variable table and its rules), [`logging`] (the host's callback), [`model`] (the FMI
+//! 3.0 part of the model trait), [`instance`] (what FMI 3.0 tells the shared instance, and what
+//! only it has), [`state`] (the magic and identity of its FMU states), [`api`] (the C-ABI
+//! functions, generic), [`export`] (the macro). What both FMI versions share (the instance's
+//! lifecycle, time keeping and value checks, [`Fault`], logging, FMU states and their bytes, the
+//! panic guard) is in `fmu_core`.
 
 pub mod api;
-pub mod error;
 pub mod export;
 pub mod instance;
 pub mod logging;
 pub mod machine;
 pub mod model;
-pub mod shared;
 pub mod state;
 pub mod types;
 pub mod variable;
 
-pub use error::Fault;
+pub use fmu_core::{Experiment, Fault, FmuModel, ModelFault, StepFailure};
 pub use model::Fmi3Model;
-pub use shared::{Experiment, FmuModel, ModelFault, StepFailure};
 pub use variable::{Causality, Kind, ModelInfo, Variability, Variable};
 
 /// With the cargo feature `panic-test`, fmi3SetFloat64 of this value and fmi3DoStep with its
-/// absolute value as the step size panic on purpose, so tests can show that the panic guard turns
-/// a panic into fmi3Error with the panic's text in the log.
-pub const PANIC_TEST_VALUE: f64 = -1.234_567_89e-300;
+/// absolute value as the step size panic on purpose (see [`fmu_core::PANIC_TEST_VALUE`]).
+pub use fmu_core::PANIC_TEST_VALUE;

@@ -9,6 +9,8 @@
 
 use std::fmt;
 
+use fmu_core::machine::{Function, Lifecycle};
+
 /// The state of one instance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 #[repr(u16)]
@@ -36,24 +38,32 @@ impl MachineState {
             MachineState::Terminated => "Terminated",
         }
     }
+}
 
-    /// All states, for tests and the serialized form.
-    pub const ALL: [MachineState; 5] = [
+impl Lifecycle for MachineState {
+    const ALL: &'static [MachineState] = &[
         MachineState::Instantiated,
         MachineState::ConfigurationMode,
         MachineState::InitializationMode,
         MachineState::StepMode,
         MachineState::Terminated,
     ];
+    const INSTANTIATED: MachineState = MachineState::Instantiated;
+    const INITIALIZATION_MODE: MachineState = MachineState::InitializationMode;
+    // eventModeUsed is always false here, so Step Mode follows initialization.
+    const STEP_MODE: MachineState = MachineState::StepMode;
+    const TERMINATED: MachineState = MachineState::Terminated;
+    // After an incomplete step the instance stays in Step Mode with terminateSimulation = true.
+    const STEP_FAILED: Option<MachineState> = None;
+    // Section 2.3: an error in the super state "FMU State Setable" leads to Terminated.
+    const AFTER_ERROR: MachineState = MachineState::Terminated;
 
-    /// The bit of this state in a [`Call`] mask.
-    pub fn bit(self) -> u16 {
-        self as u16
+    fn name(self) -> &'static str {
+        MachineState::name(self)
     }
 
-    /// Inverse of [`MachineState::bit`].
-    pub fn from_bit(bit: u16) -> Option<MachineState> {
-        MachineState::ALL.into_iter().find(|s| s.bit() == bit)
+    fn bit(self) -> u16 {
+        self as u16
     }
 }
 
@@ -159,9 +169,12 @@ fn format_name(prefix: &'static str, type_name: &'static str) -> &'static str {
         .map_or("fmi3Get/Set (unknown type)", |(_, _, n)| n)
 }
 
-impl Call {
-    /// The C function's name, for log messages.
-    pub fn name(self) -> &'static str {
+impl Function for Call {
+    type State = MachineState;
+
+    const NEVER_ALLOWED: &'static str = "none: this FMU is Co-Simulation only, without Event Mode (hasEventMode = false), clocks or intermediate update";
+
+    fn name(self) -> &'static str {
         names!(self;
             SetDebugLogging => "fmi3SetDebugLogging",
             FreeInstance => "fmi3FreeInstance",
@@ -193,9 +206,9 @@ impl Call {
         )
     }
 
-    /// The states this function may be called in (the standard's "Allowed Function Calls" of
-    /// each state, restricted to the states this FMU can be in).
-    pub fn mask(self) -> u16 {
+    /// The standard's "Allowed Function Calls" of each state, restricted to the states this FMU
+    /// can be in.
+    fn mask(self) -> u16 {
         match self {
             // Super state FMU State Setable.
             Call::SetDebugLogging | Call::FreeInstance | Call::Reset => ANY,
@@ -234,25 +247,6 @@ impl Call {
             | Call::ActivateModelPartition => 0,
         }
     }
-
-    /// Whether this function may be called in `state`.
-    pub fn allowed_in(self, state: MachineState) -> bool {
-        self.mask() & state.bit() != 0
-    }
-
-    /// The states this function may be called in, for messages.
-    pub fn allowed_states(self) -> String {
-        let names: Vec<&str> = MachineState::ALL
-            .into_iter()
-            .filter(|s| self.allowed_in(*s))
-            .map(MachineState::name)
-            .collect();
-        if names.is_empty() {
-            "none: this FMU is Co-Simulation only, without Event Mode (hasEventMode = false), clocks or intermediate update".into()
-        } else {
-            names.join(", ")
-        }
-    }
 }
 
 #[cfg(test)]
@@ -271,7 +265,7 @@ mod tests {
         assert!(!Call::DoStep.allowed_in(MachineState::Terminated));
         assert!(!Call::Terminate.allowed_in(MachineState::Terminated));
         assert!(!Call::Set("Float64").allowed_in(MachineState::Terminated));
-        for s in MachineState::ALL {
+        for s in MachineState::ALL.iter().copied() {
             assert!(Call::SetFMUState.allowed_in(s) && Call::Reset.allowed_in(s));
             assert!(!Call::EnterStepMode.allowed_in(s));
             assert_eq!(MachineState::from_bit(s.bit()), Some(s));

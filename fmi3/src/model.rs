@@ -1,9 +1,9 @@
 //! What an FMI 3.0 model adds to the shared model trait: its FMI 3.0 variable table and the
 //! values of its array variables.
 
-use crate::shared::{FmuModel, ModelFault};
 use crate::types::fmi3ValueReference;
 use crate::variable::ModelInfo;
+use fmu_core::{FmuModel, ModelFault};
 
 /// A model behind the FMI 3.0 glue: the shared [`FmuModel`] (start values, get/set of scalars,
 /// initialization, steps, snapshots) plus the FMI 3.0 interface.

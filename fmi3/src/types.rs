@@ -69,6 +69,19 @@ pub enum fmi3Status {
     fmi3Fatal = 4,
 }
 
+impl From<fmu_core::Status> for fmi3Status {
+    /// The one place where the glue's status becomes FMI 3.0's.
+    fn from(status: fmu_core::Status) -> fmi3Status {
+        match status {
+            fmu_core::Status::Ok => fmi3Status::fmi3OK,
+            fmu_core::Status::Warning => fmi3Status::fmi3Warning,
+            fmu_core::Status::Discard => fmi3Status::fmi3Discard,
+            fmu_core::Status::Error => fmi3Status::fmi3Error,
+            fmu_core::Status::Fatal => fmi3Status::fmi3Fatal,
+        }
+    }
+}
+
 impl fmi3Status {
     /// The name used in log messages.
     pub fn name(self) -> &'static str {

@@ -1,10 +1,12 @@
-//! The FMI 3.0 variable table a model's generated code provides, and the per-variable rules the
-//! glue enforces: type, causality and variability against the instance's state, finiteness,
-//! min/max, array sizes.
+//! The FMI 3.0 variable table a model's generated code provides, and the FMI 3.0 rules of which
+//! variable may be set or read in which state. Type, finiteness and min/max are checked by the
+//! shared [`TableRow`] methods.
 
 use std::fmt;
 
-use crate::error::Fault;
+pub use fmu_core::variable::number;
+use fmu_core::{Fault, TableRow};
+
 use crate::machine::MachineState;
 use crate::types::fmi3ValueReference;
 
@@ -113,17 +115,11 @@ pub struct ModelInfo {
 impl ModelInfo {
     /// The variable with this value reference and type, or the fault to report.
     pub fn lookup(&self, vr: fmi3ValueReference, kind: Kind) -> Result<&'static Variable, Fault> {
-        let variables: &'static [Variable] = self.variables;
-        match variables.iter().find(|v| v.value_reference == vr) {
-            None => Err(Fault::UnknownValueReference { vr, kind }),
-            Some(v) if v.kind != kind => Err(Fault::WrongType {
-                variable: v,
-                requested: kind,
-            }),
-            Some(v) => Ok(v),
-        }
+        fmu_core::variable::lookup(self.variables, vr, kind)
     }
 }
+
+fmu_core::table_row!(Variable, Kind, Causality, dimension);
 
 impl Variable {
     /// Whether fmi3Set{type} may change this variable in `state` (sections 2.3 and 4.2: structural
@@ -133,7 +129,7 @@ impl Variable {
         let refuse = |reason: &'static str| {
             Err(Fault::NotSettable {
                 variable: self,
-                state,
+                state: state.name(),
                 reason,
             })
         };
@@ -169,72 +165,12 @@ impl Variable {
     /// Whether fmi3Get{type} may read this variable in `state`: in Instantiated only variables
     /// with a start value exist yet.
     pub fn check_gettable(&'static self, state: MachineState) -> Result<(), Fault> {
-        let calculated = matches!(
-            self.causality,
-            Causality::Output | Causality::CalculatedParameter
-        );
-        if state == MachineState::Instantiated && calculated {
-            return Err(Fault::NotYetComputed { variable: self });
-        }
-        Ok(())
-    }
-
-    /// Finiteness and min/max of a float value.
-    pub fn check_float(&'static self, value: f64) -> Result<(), Fault> {
-        if !value.is_finite() {
-            return Err(Fault::NotFinite {
+        if state == MachineState::Instantiated && self.is_calculated() {
+            return Err(Fault::NotYetComputed {
                 variable: self,
-                value,
-            });
-        }
-        self.check_range(value)
-    }
-
-    /// min/max of an integer value.
-    pub fn check_integer(&'static self, value: i64) -> Result<(), Fault> {
-        self.check_range(value as f64)
-    }
-
-    fn check_range(&'static self, value: f64) -> Result<(), Fault> {
-        let below = self.min.is_some_and(|lo| value < lo);
-        let above = self.max.is_some_and(|hi| value > hi);
-        if below || above {
-            let limit = match (self.min, self.max) {
-                (Some(lo), Some(hi)) => format!("[{}, {}]", number(lo), number(hi)),
-                (Some(lo), None) => format!("[{}, +inf)", number(lo)),
-                (None, Some(hi)) => format!("(-inf, {}]", number(hi)),
-                (None, None) => unreachable!("no limit was exceeded"),
-            };
-            return Err(Fault::OutOfRange {
-                variable: self,
-                value: number(value),
-                limit,
+                before: "fmi3EnterInitializationMode",
             });
         }
         Ok(())
-    }
-
-    /// `name (vr N)` for messages.
-    pub fn label(&self) -> String {
-        format!("{} (vr {})", self.name, self.value_reference)
-    }
-}
-
-/// A number for messages: integers plainly ("10"), others in their shortest exact form.
-pub fn number(x: f64) -> String {
-    if x.fract() == 0.0 && x.abs() < 1e15 {
-        format!("{x}")
-    } else {
-        format!("{x:?}")
-    }
-}
-
-impl Variable {
-    /// Whether its value is computed by the model (outputs, calculated parameters).
-    pub fn is_calculated(&self) -> bool {
-        matches!(
-            self.causality,
-            Causality::Output | Causality::CalculatedParameter
-        )
     }
 }

@@ -5,7 +5,7 @@
 use thiserror::Error;
 
 use crate::model::ModelFault;
-use crate::variable::{Kind, ValueReference, Variable};
+use crate::variable::{Described, ValueReference};
 
 /// The outcome of a call, independent of the FMI version (FMI 2.0 and 3.0 both have these five;
 /// fmi2Pending is never returned by a synchronous step).
@@ -37,28 +37,43 @@ pub enum Fault {
         reason: String,
     },
     #[error("unknown value reference {vr}: no {kind} variable has it")]
-    UnknownValueReference { vr: ValueReference, kind: Kind },
-    #[error("{} is a {}, not a {requested}", variable.label(), variable.kind)]
+    UnknownValueReference { vr: ValueReference, kind: String },
+    #[error("{} is a {}, not a {requested}", variable.label(), variable.type_name())]
     WrongType {
-        variable: &'static Variable,
-        requested: Kind,
+        variable: &'static dyn Described,
+        requested: String,
     },
     #[error("{} cannot be set in state {state}: {reason}", variable.label())]
     NotSettable {
-        variable: &'static Variable,
+        variable: &'static dyn Described,
         state: &'static str,
         reason: &'static str,
     },
+    /// A calculated variable without a start value, read before the version's function that
+    /// computes it (`before`).
+    #[error("{} has no value before {before} (it is calculated, without a start value)", variable.label())]
+    NotYetComputed {
+        variable: &'static dyn Described,
+        before: &'static str,
+    },
     #[error("{} = {value:?} is not a finite number", variable.label())]
     NotFinite {
-        variable: &'static Variable,
+        variable: &'static dyn Described,
         value: f64,
     },
     #[error("{} = {value} is outside its range {limit}", variable.label())]
     OutOfRange {
-        variable: &'static Variable,
+        variable: &'static dyn Described,
         value: String,
         limit: String,
+    },
+    /// The count of values (`argument`) does not match what the value references need.
+    #[error("{argument} = {given}, but the {n_vr} value references need {needed} values (arrays count all their elements)")]
+    ValueCount {
+        argument: &'static str,
+        given: usize,
+        n_vr: usize,
+        needed: usize,
     },
     #[error("{0}")]
     Model(#[from] ModelFault),
@@ -78,6 +93,10 @@ pub enum Fault {
         end: f64,
         stop: f64,
     },
+    /// A step after the model could not complete one: the FMU asked the host to terminate;
+    /// `recover` names the functions that may follow.
+    #[error("the FMU asked to terminate at t = {time} s (terminateSimulation after an incomplete step): call {recover}")]
+    TerminateRequested { time: f64, recover: &'static str },
     #[error("not supported: {0}")]
     Unsupported(&'static str),
     #[error("FMU state refused: {0}")]

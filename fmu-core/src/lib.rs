@@ -11,8 +11,12 @@
 
 pub mod categories;
 pub mod fault;
+pub mod instance;
+pub mod logging;
+pub mod machine;
 pub mod model;
 pub mod panic;
+pub mod saved;
 pub mod state_format;
 pub mod time;
 pub mod variable;
@@ -20,5 +24,12 @@ pub mod variable;
 pub use fault::{Fault, Status};
 pub use model::{Experiment, FmuModel, ModelFault, StepFailure};
 pub use variable::{
-    Causality, DefaultExperiment, Kind, ModelInfo, Start, ValueReference, Variability, Variable,
+    Causality, DefaultExperiment, Described, Kind, ModelInfo, Start, TableRow, ValueReference,
+    Variability, Variable,
 };
+
+/// With the cargo feature `panic-test` (enabled by the glues' feature of that name), a Set of
+/// this value (to any floating-point variable) and a DoStep with its absolute value as the step
+/// size panic on purpose, so tests can show that the panic guard turns a panic into an error
+/// status with the panic's text in the log. Without the feature it is an ordinary (tiny) number.
+pub const PANIC_TEST_VALUE: f64 = -1.234_567_89e-300;

@@ -139,21 +139,37 @@ pub struct ModelInfo {
 impl ModelInfo {
     /// The variable with this value reference and type, or the fault to report.
     pub fn lookup(&self, vr: ValueReference, kind: Kind) -> Result<&'static Variable, Fault> {
-        let variables: &'static [Variable] = self.variables;
-        match variables.iter().find(|v| v.value_reference == vr) {
-            None => Err(Fault::UnknownValueReference { vr, kind }),
-            Some(v) if v.kind != kind => Err(Fault::WrongType {
-                variable: v,
-                requested: kind,
-            }),
-            Some(v) => Ok(v),
-        }
+        lookup(self.variables, vr, kind)
     }
 }
 
-impl Variable {
-    /// Finiteness and min/max of a Real value.
-    pub fn check_real(&'static self, value: f64) -> Result<(), Fault> {
+/// One row of an FMI version's variable table, as the checks and messages every version shares
+/// see it: FMI 2.0's [`Variable`] here, FMI 3.0's in the `fmi3` crate.
+pub trait TableRow: fmt::Debug + Sync + 'static {
+    /// The version's variable types.
+    type Kind: Copy + PartialEq + fmt::Display;
+
+    /// Name, as in modelDescription.xml.
+    fn name(&self) -> &'static str;
+    /// Value reference.
+    fn value_reference(&self) -> ValueReference;
+    /// Type.
+    fn kind(&self) -> Self::Kind;
+    /// Smallest and largest allowed value (inclusive), where declared.
+    fn limits(&self) -> (Option<f64>, Option<f64>);
+    /// Whether the model computes its value (outputs, calculated parameters): it is read after
+    /// [`crate::FmuModel::calculate_values`].
+    fn is_calculated(&self) -> bool;
+    /// For an array, the value reference of the structural parameter that holds its length.
+    fn dimension(&self) -> Option<ValueReference> {
+        None
+    }
+
+    /// Finiteness and min/max of a floating-point value.
+    fn check_float(&'static self, value: f64) -> Result<(), Fault>
+    where
+        Self: Sized,
+    {
         if !value.is_finite() {
             return Err(Fault::NotFinite {
                 variable: self,
@@ -163,16 +179,16 @@ impl Variable {
         self.check_range(value)
     }
 
-    /// min/max of an Integer value.
-    pub fn check_integer(&'static self, value: i32) -> Result<(), Fault> {
-        self.check_range(f64::from(value))
-    }
-
-    fn check_range(&'static self, value: f64) -> Result<(), Fault> {
-        let below = self.min.is_some_and(|lo| value < lo);
-        let above = self.max.is_some_and(|hi| value > hi);
+    /// min/max of a value (an integer's too, as f64).
+    fn check_range(&'static self, value: f64) -> Result<(), Fault>
+    where
+        Self: Sized,
+    {
+        let (min, max) = self.limits();
+        let below = min.is_some_and(|lo| value < lo);
+        let above = max.is_some_and(|hi| value > hi);
         if below || above {
-            let limit = match (self.min, self.max) {
+            let limit = match (min, max) {
                 (Some(lo), Some(hi)) => format!("[{}, {}]", number(lo), number(hi)),
                 (Some(lo), None) => format!("[{}, +inf)", number(lo)),
                 (None, Some(hi)) => format!("(-inf, {}]", number(hi)),
@@ -186,12 +202,86 @@ impl Variable {
         }
         Ok(())
     }
+}
 
+/// A variable as a [`Fault`] names it, whatever its version's table.
+pub trait Described: fmt::Debug + Sync {
     /// `name (vr N)` for messages.
-    pub fn label(&self) -> String {
-        format!("{} (vr {})", self.name, self.value_reference)
+    fn label(&self) -> String;
+    /// The FMI name of its type.
+    fn type_name(&self) -> String;
+}
+
+impl<V: TableRow> Described for V {
+    fn label(&self) -> String {
+        format!("{} (vr {})", self.name(), self.value_reference())
+    }
+
+    fn type_name(&self) -> String {
+        self.kind().to_string()
     }
 }
+
+/// The row of `table` with this value reference and type, or the fault to report.
+pub fn lookup<V: TableRow>(
+    table: &'static [V],
+    vr: ValueReference,
+    kind: V::Kind,
+) -> Result<&'static V, Fault> {
+    match table.iter().find(|v| v.value_reference() == vr) {
+        None => Err(Fault::UnknownValueReference {
+            vr,
+            kind: kind.to_string(),
+        }),
+        Some(v) if v.kind() != kind => Err(Fault::WrongType {
+            variable: v,
+            requested: kind.to_string(),
+        }),
+        Some(v) => Ok(v),
+    }
+}
+
+/// Implements [`TableRow`] for a version's variable struct with the fields `name`,
+/// `value_reference`, `kind`, `causality` (with `Output` and `CalculatedParameter`), `min`, `max`
+/// and, for a table with arrays, `dimension`. The two versions' tables have the same fields for
+/// what the shared checks read.
+#[macro_export]
+macro_rules! table_row {
+    ($variable:ty, $kind:ty, $causality:ident $(, $dimension:ident)?) => {
+        impl $crate::variable::TableRow for $variable {
+            type Kind = $kind;
+
+            fn name(&self) -> &'static str {
+                self.name
+            }
+
+            fn value_reference(&self) -> $crate::ValueReference {
+                self.value_reference
+            }
+
+            fn kind(&self) -> $kind {
+                self.kind
+            }
+
+            fn limits(&self) -> (Option<f64>, Option<f64>) {
+                (self.min, self.max)
+            }
+
+            fn is_calculated(&self) -> bool {
+                matches!(
+                    self.causality,
+                    $causality::Output | $causality::CalculatedParameter
+                )
+            }
+
+            $(fn dimension(&self) -> Option<$crate::ValueReference> {
+                self.$dimension
+            })?
+        }
+    };
+}
+
+table_row!(Variable, Kind, Causality);
 
 /// A number for messages: integers plainly ("10"), others in their shortest exact form
 /// ("1e-300", "0.0001778").

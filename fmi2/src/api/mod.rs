@@ -21,12 +21,13 @@ use std::ffi::{c_char, c_int};
 use std::ptr;
 
 use fmu_core::categories::{LOG_EVENTS, LOG_STATUS_ERROR};
+use fmu_core::logging::c_string;
 pub use fmu_core::panic::{guard, panic_message};
-use fmu_core::{Fault, FmuModel, Kind};
+use fmu_core::{Fault, FmuModel, Kind, Status, TableRow};
 
 use crate::instance::{Instance, INSTANCE_MAGIC};
-use crate::logging::{c_string, send, Logger};
-use crate::machine::{Call, MachineState};
+use crate::logging::{send, HostLogger, Logger};
+use crate::machine::Call;
 use crate::types::*;
 
 mod pointers;
@@ -57,16 +58,6 @@ unsafe fn instance_mut<'a, M: FmuModel>(c: fmi2Component) -> Option<&'a mut Inst
     instance.magic_ok().then_some(instance)
 }
 
-/// Records a refused call: the error state and the log message.
-fn fail<M: FmuModel>(instance: &mut Instance<M>, call: Call, fault: &Fault) {
-    instance.core.state = MachineState::Error;
-    instance.logger.log(
-        fault.status().into(),
-        LOG_STATUS_ERROR,
-        &format!("{}: {fault}", call.name()),
-    );
-}
-
 /// Runs `body` for the instance behind `c` inside the panic guard, after the state-machine check.
 /// A fault or a panic is logged with the function's name, puts the instance into the error state
 /// and returns fmi2Error. A NULL or foreign `c` returns fmi2Error (there is no logger to tell).
@@ -76,13 +67,13 @@ fn fail<M: FmuModel>(instance: &mut Instance<M>, call: Call, fault: &Fault) {
 pub unsafe fn with_instance<M: FmuModel>(
     c: fmi2Component,
     call: Call,
-    body: impl FnOnce(&mut Instance<M>) -> Result<fmi2Status, Fault>,
+    body: impl FnOnce(&mut Instance<M>) -> Result<Status, Fault>,
 ) -> fmi2Status {
     guard(
         |message| {
             // SAFETY: as the caller guarantees; the borrow of the panicked body has ended.
             if let Some(instance) = unsafe { instance_mut::<M>(c) } {
-                fail(instance, call, &Fault::Panic(message));
+                instance.fail(call, &Fault::Panic(message));
             }
             fmi2Status::fmi2Error
         },
@@ -92,9 +83,9 @@ pub unsafe fn with_instance<M: FmuModel>(
                 return fmi2Status::fmi2Error;
             };
             match instance.check_state(call).and_then(|()| body(instance)) {
-                Ok(status) => status,
+                Ok(status) => status.into(),
                 Err(fault) => {
-                    fail(instance, call, &fault);
+                    instance.fail(call, &fault);
                     fault.status().into()
                 }
             }
@@ -171,15 +162,14 @@ pub unsafe fn instantiate<M: FmuModel>(
                 }
                 Some(_) => {}
             }
-            let logger = Logger::new(
-                callbacks.logger,
-                callbacks.componentEnvironment,
-                name,
-                logging_on != 0,
-            );
+            let sink = HostLogger {
+                callback: callbacks.logger,
+                environment: callbacks.componentEnvironment,
+            };
+            let logger = Logger::new(sink, name, logging_on != 0);
             let instance = Box::new(Instance::<M>::new(logger));
             instance.logger.log(
-                fmi2Status::fmi2OK,
+                Status::Ok,
                 LOG_EVENTS,
                 &format!(
                     "fmi2Instantiate: instance {name:?} of {} (GUID {ours})",
@@ -201,11 +191,8 @@ pub unsafe fn free_instance<M: FmuModel>(c: fmi2Component) {
         || {
             // SAFETY: as the caller guarantees.
             if let Some(instance) = unsafe { instance_mut::<M>(c) } {
-                instance.logger.log(
-                    fmi2Status::fmi2OK,
-                    LOG_EVENTS,
-                    "fmi2FreeInstance: instance freed",
-                );
+                let freed = "fmi2FreeInstance: instance freed";
+                instance.logger.log(Status::Ok, LOG_EVENTS, freed);
                 instance.clear_magic();
                 // SAFETY: allocated by Box::into_raw in `instantiate`, tag checked just now.
                 drop(unsafe { Box::from_raw(c.cast::<Instance<M>>()) });
@@ -240,7 +227,7 @@ pub unsafe fn set_debug_logging<M: FmuModel>(
                 }
             }
             let names: Vec<&str> = names.iter().map(String::as_str).collect();
-            Ok(instance.set_debug_logging(logging_on != 0, &names))
+            Ok(instance.set_debug_logging(Call::SetDebugLogging, logging_on != 0, &names))
         })
     }
 }
@@ -275,49 +262,29 @@ pub unsafe fn setup_experiment<M: FmuModel>(
     }
 }
 
-/// fmi2EnterInitializationMode.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn enter_initialization_mode<M: FmuModel>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: as the caller guarantees.
-    unsafe {
-        with_instance::<M>(c, Call::EnterInitializationMode, |i| {
-            i.enter_initialization_mode()
-        })
-    }
+/// A function whose only argument is the instance: `body` of the instance `i` and the call.
+macro_rules! lifecycle {
+    ($(#[$doc:meta])* $name:ident, $call:ident, |$i:ident, $c:ident| $body:expr) => {
+        $(#[$doc])*
+        ///
+        /// # Safety
+        /// See the module documentation.
+        pub unsafe fn $name<M: FmuModel>(c: fmi2Component) -> fmi2Status {
+            let $c = Call::$call;
+            // SAFETY: as the caller guarantees.
+            unsafe { with_instance::<M>(c, $c, |$i| $body) }
+        }
+    };
 }
 
-/// fmi2ExitInitializationMode.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn exit_initialization_mode<M: FmuModel>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: as the caller guarantees.
-    unsafe {
-        with_instance::<M>(c, Call::ExitInitializationMode, |i| {
-            i.exit_initialization_mode()
-        })
-    }
-}
-
-/// fmi2Terminate.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn terminate<M: FmuModel>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: as the caller guarantees.
-    unsafe { with_instance::<M>(c, Call::Terminate, |i| i.terminate()) }
-}
-
-/// fmi2Reset.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn reset<M: FmuModel>(c: fmi2Component) -> fmi2Status {
-    // SAFETY: as the caller guarantees.
-    unsafe { with_instance::<M>(c, Call::Reset, |i| i.reset()) }
-}
+lifecycle!(/// fmi2EnterInitializationMode.
+    enter_initialization_mode, EnterInitializationMode, |i, _call| i.enter_initialization_mode());
+lifecycle!(/// fmi2ExitInitializationMode.
+    exit_initialization_mode, ExitInitializationMode, |i, call| i.exit_initialization_mode(call));
+lifecycle!(/// fmi2Terminate.
+    terminate, Terminate, |i, call| i.terminate(call));
+lifecycle!(/// fmi2Reset.
+    reset, Reset, |i, call| i.reset(call));
 
 // ---------------------------------------------------------------------------------------------
 // Values
@@ -329,10 +296,8 @@ pub unsafe fn reset<M: FmuModel>(c: fmi2Component) -> fmi2Status {
 unsafe fn get_values<M: FmuModel, T>(
     c: fmi2Component,
     call: Call,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut T,
-    get: impl FnOnce(&mut Instance<M>, &[fmi2ValueReference], &mut [T]) -> Result<fmi2Status, Fault>,
+    (vr, nvr, value): (*const fmi2ValueReference, usize, *mut T),
+    get: impl FnOnce(&mut Instance<M>, &[fmi2ValueReference], &mut [T]) -> Result<Status, Fault>,
 ) -> fmi2Status {
     // SAFETY: as the caller guarantees.
     unsafe {
@@ -351,10 +316,8 @@ unsafe fn get_values<M: FmuModel, T>(
 unsafe fn set_values<M: FmuModel, T: std::fmt::Debug>(
     c: fmi2Component,
     call: Call,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const T,
-    set: impl FnOnce(&mut Instance<M>, &[fmi2ValueReference], &[T]) -> Result<fmi2Status, Fault>,
+    (vr, nvr, value): (*const fmi2ValueReference, usize, *const T),
+    set: impl FnOnce(&mut Instance<M>, &[fmi2ValueReference], &[T]) -> Result<Status, Fault>,
 ) -> fmi2Status {
     // SAFETY: as the caller guarantees.
     unsafe {
@@ -367,9 +330,10 @@ unsafe fn set_values<M: FmuModel, T: std::fmt::Debug>(
     }
 }
 
-/// One fmi2Get* or fmi2Set* function: through `get_values` or `set_values` into the instance.
+/// One fmi2Get* or fmi2Set* function: through `get_values` or `set_values` into the instance,
+/// with the model's table (`M::info()`) and the variable type.
 macro_rules! values {
-    ($(#[$doc:meta])* $name:ident, $call:expr, $pointer:ty, $through:ident) => {
+    ($(#[$doc:meta])* $name:ident, $call:ident, $pointer:ty, $through:ident, $access:expr) => {
         $(#[$doc])*
         ///
         /// # Safety
@@ -381,28 +345,56 @@ macro_rules! values {
             value: $pointer,
         ) -> fmi2Status {
             // SAFETY: as the caller guarantees.
-            unsafe { $through(c, $call, vr, nvr, value, Instance::<M>::$name) }
+            unsafe { $through(c, Call::$call, (vr, nvr, value), $access) }
         }
     };
 }
 
 values!(/// fmi2GetReal.
-    get_real, Call::GetReal, *mut fmi2Real, get_values);
+    get_real, GetReal, *mut fmi2Real, get_values,
+    |i: &mut Instance<M>, vrs, values| i.get_scalars(M::info().variables, vrs, values, Kind::Real, M::get_real));
 values!(/// fmi2GetInteger.
-    get_integer, Call::GetInteger, *mut fmi2Integer, get_values);
-values!(/// fmi2GetBoolean.
-    get_boolean, Call::GetBoolean, *mut fmi2Boolean, get_values);
+    get_integer, GetInteger, *mut fmi2Integer, get_values,
+    |i: &mut Instance<M>, vrs, values| i.get_scalars(M::info().variables, vrs, values, Kind::Integer, M::get_integer));
+values!(/// fmi2GetBoolean (fmi2True = 1, fmi2False = 0).
+    get_boolean, GetBoolean, *mut fmi2Boolean, get_values,
+    |i: &mut Instance<M>, vrs, values| i.get_scalars(M::info().variables, vrs, values, Kind::Boolean, |m, vr| m.get_boolean(vr).map(i32::from)));
 values!(/// fmi2SetReal: finite, inside min/max, settable in this state; all or nothing.
-    set_real, Call::SetReal, *const fmi2Real, set_values);
-values!(/// fmi2SetInteger.
-    set_integer, Call::SetInteger, *const fmi2Integer, set_values);
-values!(/// fmi2SetBoolean.
-    set_boolean, Call::SetBoolean, *const fmi2Boolean, set_values);
+    set_real, SetReal, *const fmi2Real, set_values,
+    |i: &mut Instance<M>, vrs, values| i.set_scalars(M::info().variables, (vrs, values), Kind::Real, check_real, M::set_reals));
+values!(/// fmi2SetInteger: inside min/max, settable in this state; all or nothing.
+    set_integer, SetInteger, *const fmi2Integer, set_values,
+    |i: &mut Instance<M>, vrs, values| i.set_scalars(M::info().variables, (vrs, values), Kind::Integer, |v, x| v.check_range(f64::from(x)), M::set_integers));
+values!(/// fmi2SetBoolean (any non-zero value is true, as in C); all or nothing.
+    set_boolean, SetBoolean, *const fmi2Boolean, set_values,
+    |i: &mut Instance<M>, vrs, values| i.set_scalars(M::info().variables, (vrs, values), Kind::Boolean, |_, _| Ok(()), set_booleans));
+
+/// fmi2SetReal's check of each value: finite and inside min/max.
+fn check_real(v: &'static crate::Variable, x: f64) -> Result<(), Fault> {
+    #[cfg(feature = "panic-test")]
+    if x == crate::PANIC_TEST_VALUE {
+        panic!(
+            "panic-test: {} = {x} provoked a panic inside fmi2SetReal",
+            v.name
+        );
+    }
+    v.check_float(x)
+}
+
+/// fmi2SetBoolean's values as the model's Booleans.
+fn set_booleans<M: FmuModel>(
+    model: &mut M,
+    vrs: &[fmi2ValueReference],
+    values: &[fmi2Boolean],
+) -> Result<(), fmu_core::ModelFault> {
+    let booleans: Vec<bool> = values.iter().map(|x| *x != 0).collect();
+    model.set_booleans(vrs, &booleans)
+}
 
 /// OK for no value references; otherwise the fault for the first (unknown, or not a String).
-fn no_string_variables<M: FmuModel>(vrs: &[fmi2ValueReference]) -> Result<fmi2Status, Fault> {
+fn no_string_variables<M: FmuModel>(vrs: &[fmi2ValueReference]) -> Result<Status, Fault> {
     match vrs.first() {
-        None => Ok(fmi2Status::fmi2OK),
+        None => Ok(Status::Ok),
         Some(v) => Err(M::info()
             .lookup(*v, Kind::String)
             .err()

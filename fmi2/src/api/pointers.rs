@@ -111,7 +111,7 @@ pub(super) unsafe fn saved<'a, M: FmuModel>(
     }
     // SAFETY: tagged as a state from fmi2GetFMUstate or fmi2DeSerializeFMUstate.
     let saved = unsafe { &mut *p };
-    if saved.is_ours() {
+    if saved.is_ours(M::info().guid) {
         Ok(saved)
     } else {
         not_ours()

@@ -3,7 +3,7 @@
 use std::ptr;
 
 use fmu_core::categories::LOG_EVENTS;
-use fmu_core::{Fault, FmuModel};
+use fmu_core::{Fault, FmuModel, Status};
 
 use super::pointers::*;
 use super::with_instance;
@@ -21,16 +21,20 @@ pub unsafe fn get_fmu_state<M: FmuModel>(c: fmi2Component, state: *mut fmi2FMUst
         with_instance::<M>(c, Call::GetFMUstate, |instance| {
             let slot = out(state, "FMUstate")?;
             if slot.is_null() {
-                *slot = Box::into_raw(Box::new(SavedState::<M>::new(instance.core.clone()))).cast();
+                *slot = Box::into_raw(Box::new(SavedState::<M>::new(
+                    M::info().guid,
+                    instance.core.clone(),
+                )))
+                .cast();
             } else {
                 saved::<M>(*slot, "*FMUstate")?.core = instance.core.clone();
             }
             instance.logger.log(
-                fmi2Status::fmi2OK,
+                Status::Ok,
                 LOG_EVENTS,
                 &format!("fmi2GetFMUstate: saved at t = {} s", instance.core.time),
             );
-            Ok(fmi2Status::fmi2OK)
+            Ok(Status::Ok)
         })
     }
 }
@@ -47,14 +51,14 @@ pub unsafe fn set_fmu_state<M: FmuModel>(c: fmi2Component, state: fmi2FMUstate) 
             instance.core = saved.core.clone();
             instance.core.dirty = true;
             instance.logger.log(
-                fmi2Status::fmi2OK,
+                Status::Ok,
                 LOG_EVENTS,
                 &format!(
                     "fmi2SetFMUstate: restored t = {} s, state {}",
                     instance.core.time, instance.core.state
                 ),
             );
-            Ok(fmi2Status::fmi2OK)
+            Ok(Status::Ok)
         })
     }
 }
@@ -72,7 +76,7 @@ pub unsafe fn free_fmu_state<M: FmuModel>(
         with_instance::<M>(c, Call::FreeFMUstate, |_| {
             let slot = out(state, "FMUstate")?;
             if slot.is_null() {
-                return Ok(fmi2Status::fmi2OK);
+                return Ok(Status::Ok);
             }
             saved::<M>(*slot, "*FMUstate")?.clear_magic();
             // NULL first: a panic in the model's Drop still frees the memory while unwinding.
@@ -80,7 +84,7 @@ pub unsafe fn free_fmu_state<M: FmuModel>(
             // SAFETY: allocated by Box::into_raw in get_fmu_state or de_serialize_fmu_state, tag
             // checked just now; the host gives up the pointer.
             drop(Box::from_raw(p.cast::<SavedState<M>>()));
-            Ok(fmi2Status::fmi2OK)
+            Ok(Status::Ok)
         })
     }
 }
@@ -99,7 +103,7 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
         with_instance::<M>(c, Call::SerializedFMUstateSize, |_| {
             let size = out(size, "size")?;
             *size = serialize(&saved::<M>(state, "FMUstate")?.core)?.len();
-            Ok(fmi2Status::fmi2OK)
+            Ok(Status::Ok)
         })
     }
 }
@@ -130,7 +134,7 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
             }
             let buffer = slice_mut(serialized_state.cast::<u8>(), size, "serializedState")?;
             buffer.copy_from_slice(&bytes);
-            Ok(fmi2Status::fmi2OK)
+            Ok(Status::Ok)
         })
     }
 }
@@ -153,11 +157,11 @@ pub unsafe fn de_serialize_fmu_state<M: FmuModel>(
             let bytes = slice(serialized_state.cast::<u8>(), size, "serializedState")?;
             let core = deserialize::<M>(bytes)?;
             if slot.is_null() {
-                *slot = Box::into_raw(Box::new(SavedState::<M>::new(core))).cast();
+                *slot = Box::into_raw(Box::new(SavedState::<M>::new(M::info().guid, core))).cast();
             } else {
                 saved::<M>(*slot, "*FMUstate")?.core = core;
             }
-            Ok(fmi2Status::fmi2OK)
+            Ok(Status::Ok)
         })
     }
 }

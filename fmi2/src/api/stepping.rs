@@ -3,7 +3,8 @@
 use std::ffi::c_int;
 
 use fmu_core::categories::LOG_STATUS_DISCARD;
-use fmu_core::{Fault, FmuModel};
+use fmu_core::machine::Function;
+use fmu_core::{Fault, FmuModel, Status};
 
 use super::pointers::*;
 use super::with_instance;
@@ -99,7 +100,11 @@ pub unsafe fn do_step<M: FmuModel>(
             instance.log_call(Call::DoStep, || {
                 format!("currentCommunicationPoint={current_communication_point}, communicationStepSize={communication_step_size}")
             });
-            instance.do_step(current_communication_point, communication_step_size)
+            instance.do_step(
+                Call::DoStep,
+                current_communication_point,
+                communication_step_size,
+            )
         })
     }
 }
@@ -122,17 +127,17 @@ fn not_available<M: FmuModel>(
     instance: &Instance<M>,
     call: Call,
     kind: c_int,
-) -> Result<fmi2Status, Fault> {
+) -> Result<Status, Fault> {
     let name = status_kind_name(kind)?;
     instance.logger.log(
-        fmi2Status::fmi2Discard,
+        Status::Discard,
         LOG_STATUS_DISCARD,
         &format!(
             "{}: {name} is not available here (this FMU never returns fmi2Pending; it answers fmi2LastSuccessfulTime through fmi2GetRealStatus and fmi2Terminated through fmi2GetBooleanStatus)",
             call.name()
         ),
     );
-    Ok(fmi2Status::fmi2Discard)
+    Ok(Status::Discard)
 }
 
 /// The status of kind `s` that `answer` gives; `None`: not available from this function.
@@ -153,7 +158,7 @@ unsafe fn status<M: FmuModel, T>(
             match answer(instance, s) {
                 Some(answer) => {
                     *value = answer;
-                    Ok(fmi2Status::fmi2OK)
+                    Ok(Status::Ok)
                 }
                 None => not_available(instance, call, s),
             }

@@ -4,12 +4,14 @@
 use std::ptr;
 
 use super::{instance_mut, out, slice, string, with_instance};
-use crate::error::Fault;
-use crate::instance::Instance;
-use crate::logging::{send, Logger};
+use fmu_core::categories::{LOG_EVENTS, LOG_STATUS_ERROR};
+use fmu_core::panic::guard;
+use fmu_core::{Fault, Status};
+
+use crate::instance::{Fmi3Instance, Instance};
+use crate::logging::{send, HostLogger, Logger};
 use crate::machine::Call;
 use crate::model::Fmi3Model;
-use crate::shared::{guard, LOG_EVENTS, LOG_STATUS_ERROR};
 use crate::types::*;
 
 /// fmi3GetVersion: "3.0".
@@ -44,7 +46,7 @@ pub unsafe fn set_debug_logging<M: Fmi3Model>(
                 }
             }
             let names: Vec<&str> = names.iter().map(String::as_str).collect();
-            Ok(instance.set_debug_logging(logging_on != 0, &names))
+            Ok(instance.set_debug_logging(Call::SetDebugLogging, logging_on != 0, &names))
         })
     }
 }
@@ -121,10 +123,14 @@ pub unsafe fn instantiate_co_simulation<M: Fmi3Model>(
                     "nRequiredIntermediateVariables = {n_required_intermediate_variables}, but no variable of this FMU has intermediateUpdate = true"
                 ));
             }
-            let logger = Logger::new(log_message, instance_environment, &name, logging_on != 0);
+            let sink = HostLogger {
+                callback: log_message,
+                environment: instance_environment,
+            };
+            let logger = Logger::new(sink, &name, logging_on != 0);
             let instance = Box::new(Instance::<M>::new(logger));
             instance.logger.log(
-                fmi3Status::fmi3OK,
+                Status::Ok,
                 LOG_EVENTS,
                 &format!(
                     "{FUNCTION}: instance {name:?} of {} (instantiationToken {ours})",
@@ -172,11 +178,8 @@ pub unsafe fn free_instance<M: Fmi3Model>(c: fmi3Instance) {
         || {
             // SAFETY: as the caller guarantees.
             if let Some(instance) = unsafe { instance_mut::<M>(c) } {
-                instance.logger.log(
-                    fmi3Status::fmi3OK,
-                    LOG_EVENTS,
-                    "fmi3FreeInstance: instance freed",
-                );
+                let freed = "fmi3FreeInstance: instance freed";
+                instance.logger.log(Status::Ok, LOG_EVENTS, freed);
                 instance.clear_magic();
                 // SAFETY: allocated by Box::into_raw in instantiate_co_simulation; the host gives
                 // up the pointer.
@@ -204,7 +207,7 @@ pub unsafe fn enter_initialization_mode<M: Fmi3Model>(
             instance.log_call(Call::EnterInitializationMode, || {
                 format!("toleranceDefined={tolerance_defined}, tolerance={tolerance}, startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time}")
             });
-            instance.enter_initialization_mode(
+            instance.enter_initialization(
                 (tolerance_defined != 0).then_some(tolerance),
                 start_time,
                 (stop_time_defined != 0).then_some(stop_time),
@@ -213,30 +216,31 @@ pub unsafe fn enter_initialization_mode<M: Fmi3Model>(
     }
 }
 
-/// A function whose body is one [`Instance`] method without arguments.
+/// A function whose only argument is the instance: `body` of the instance `i` and the call.
 macro_rules! lifecycle {
-    ($(#[$doc:meta])* $name:ident, $call:expr, $method:ident) => {
+    ($(#[$doc:meta])* $name:ident, $call:ident, |$i:ident, $c:ident| $body:expr) => {
         $(#[$doc])*
         ///
         /// # Safety
         /// See the module documentation.
         pub unsafe fn $name<M: Fmi3Model>(c: fmi3Instance) -> fmi3Status {
+            let $c = Call::$call;
             // SAFETY: as the caller guarantees.
-            unsafe { with_instance::<M>(c, $call, |i| i.$method()) }
+            unsafe { with_instance::<M>(c, $c, |$i| $body) }
         }
     };
 }
 
 lifecycle!(/// fmi3ExitInitializationMode.
-    exit_initialization_mode, Call::ExitInitializationMode, exit_initialization_mode);
+    exit_initialization_mode, ExitInitializationMode, |i, call| i.exit_initialization_mode(call));
 lifecycle!(/// fmi3Terminate.
-    terminate, Call::Terminate, terminate);
+    terminate, Terminate, |i, call| i.terminate(call));
 lifecycle!(/// fmi3Reset.
-    reset, Call::Reset, reset);
+    reset, Reset, |i, call| i.reset(call));
 lifecycle!(/// fmi3EnterConfigurationMode (Instantiated only: there is no tunable structural parameter).
-    enter_configuration_mode, Call::EnterConfigurationMode, enter_configuration_mode);
+    enter_configuration_mode, EnterConfigurationMode, |i, _call| i.enter_configuration_mode());
 lifecycle!(/// fmi3ExitConfigurationMode.
-    exit_configuration_mode, Call::ExitConfigurationMode, exit_configuration_mode);
+    exit_configuration_mode, ExitConfigurationMode, |i, _call| i.exit_configuration_mode());
 
 /// A function this FMU does not provide in any state (Event Mode, clocks, Model Exchange,
 /// Scheduled Execution): fmi3Error, with the reason logged, through the state machine.
@@ -245,7 +249,7 @@ lifecycle!(/// fmi3ExitConfigurationMode.
 /// See the module documentation.
 pub unsafe fn not_available<M: Fmi3Model>(c: fmi3Instance, call: Call) -> fmi3Status {
     // SAFETY: as the caller guarantees.
-    unsafe { with_instance::<M>(c, call, |_| Ok(fmi3Status::fmi3OK)) }
+    unsafe { with_instance::<M>(c, call, |_| Ok(Status::Ok)) }
 }
 
 /// A function whose capability flag is false: fmi3Error with the flag named.
@@ -290,7 +294,7 @@ pub unsafe fn do_step<M: Fmi3Model>(
             instance.log_call(Call::DoStep, || {
                 format!("currentCommunicationPoint={current_communication_point}, communicationStepSize={communication_step_size}")
             });
-            let report = instance.do_step(current_communication_point, communication_step_size)?;
+            let report = instance.step(current_communication_point, communication_step_size)?;
             *event_handling_needed = fmi3False;
             *early_return = fmi3False;
             *terminate_simulation = if report.terminate {

@@ -23,11 +23,12 @@ pub use values::*;
 
 use std::ffi::CStr;
 
-use crate::error::Fault;
+use fmu_core::panic::guard;
+use fmu_core::{Fault, Status};
+
 use crate::instance::{Instance, INSTANCE_MAGIC};
-use crate::machine::{Call, MachineState};
+use crate::machine::Call;
 use crate::model::Fmi3Model;
-use crate::shared::{guard, LOG_STATUS_ERROR};
 use crate::state::{SavedState, STATE_MAGIC};
 use crate::types::*;
 
@@ -51,16 +52,6 @@ unsafe fn instance_mut<'a, M: Fmi3Model>(c: fmi3Instance) -> Option<&'a mut Inst
     instance.magic_ok().then_some(instance)
 }
 
-/// Records a refused call: state Terminated and the log message.
-fn fail<M: Fmi3Model>(instance: &mut Instance<M>, call: Call, fault: &Fault) {
-    instance.core.state = MachineState::Terminated;
-    instance.logger.log(
-        fault.status(),
-        LOG_STATUS_ERROR,
-        &format!("{}: {fault} (the instance is now in state Terminated; fmi3SetFMUState or fmi3Reset recover it)", call.name()),
-    );
-}
-
 /// Runs `body` for the instance behind `c` inside the panic guard, after the state-machine check.
 /// A fault or a panic is logged with the function's name, puts the instance into Terminated and
 /// returns fmi3Error. A NULL or foreign `c` returns fmi3Error (there is no logger to tell).
@@ -70,13 +61,13 @@ fn fail<M: Fmi3Model>(instance: &mut Instance<M>, call: Call, fault: &Fault) {
 pub unsafe fn with_instance<M: Fmi3Model>(
     c: fmi3Instance,
     call: Call,
-    body: impl FnOnce(&mut Instance<M>) -> Result<fmi3Status, Fault>,
+    body: impl FnOnce(&mut Instance<M>) -> Result<Status, Fault>,
 ) -> fmi3Status {
     guard(
         |message| {
             // SAFETY: as the caller guarantees; the borrow of the panicked body has ended.
             if let Some(instance) = unsafe { instance_mut::<M>(c) } {
-                fail(instance, call, &Fault::Panic(message));
+                instance.fail(call, &Fault::Panic(message));
             }
             fmi3Status::fmi3Error
         },
@@ -86,10 +77,10 @@ pub unsafe fn with_instance<M: Fmi3Model>(
                 return fmi3Status::fmi3Error;
             };
             match instance.check_state(call).and_then(|()| body(instance)) {
-                Ok(status) => status,
+                Ok(status) => status.into(),
                 Err(fault) => {
-                    fail(instance, call, &fault);
-                    fault.status()
+                    instance.fail(call, &fault);
+                    fault.status().into()
                 }
             }
         },
@@ -204,7 +195,7 @@ unsafe fn saved<'a, M: Fmi3Model>(
     }
     // SAFETY: tagged as a state from fmi3GetFMUState or fmi3DeserializeFMUState.
     let saved = unsafe { &mut *p };
-    if saved.is_ours() {
+    if saved.is_ours(M::info3().instantiation_token) {
         Ok(saved)
     } else {
         Err(foreign())

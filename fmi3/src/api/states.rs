@@ -3,10 +3,11 @@
 use std::ptr;
 
 use super::{out, saved, slice, slice_mut, with_instance};
-use crate::error::Fault;
+use fmu_core::categories::LOG_EVENTS;
+use fmu_core::{Fault, Status};
+
 use crate::machine::Call;
 use crate::model::Fmi3Model;
-use crate::shared::LOG_EVENTS;
 use crate::state::{deserialize, serialize, SavedState};
 use crate::types::*;
 
@@ -20,16 +21,20 @@ pub unsafe fn get_fmu_state<M: Fmi3Model>(c: fmi3Instance, state: *mut fmi3FMUSt
         with_instance::<M>(c, Call::GetFMUState, |instance| {
             let slot = out(state, "FMUState")?;
             if slot.is_null() {
-                *slot = Box::into_raw(Box::new(SavedState::<M>::new(instance.core.clone()))).cast();
+                *slot = Box::into_raw(Box::new(SavedState::<M>::new(
+                    M::info3().instantiation_token,
+                    instance.core.clone(),
+                )))
+                .cast();
             } else {
                 saved::<M>(*slot, "*FMUState")?.core = instance.core.clone();
             }
             instance.logger.log(
-                fmi3Status::fmi3OK,
+                Status::Ok,
                 LOG_EVENTS,
                 &format!("fmi3GetFMUState: saved at t = {} s", instance.core.time),
             );
-            Ok(fmi3Status::fmi3OK)
+            Ok(Status::Ok)
         })
     }
 }
@@ -46,14 +51,14 @@ pub unsafe fn set_fmu_state<M: Fmi3Model>(c: fmi3Instance, state: fmi3FMUState) 
             instance.core = saved.core.clone();
             instance.core.dirty = true;
             instance.logger.log(
-                fmi3Status::fmi3OK,
+                Status::Ok,
                 LOG_EVENTS,
                 &format!(
                     "fmi3SetFMUState: restored t = {} s, state {}",
                     instance.core.time, instance.core.state
                 ),
             );
-            Ok(fmi3Status::fmi3OK)
+            Ok(Status::Ok)
         })
     }
 }
@@ -71,7 +76,7 @@ pub unsafe fn free_fmu_state<M: Fmi3Model>(
         with_instance::<M>(c, Call::FreeFMUState, |_| {
             let slot = out(state, "FMUState")?;
             if slot.is_null() {
-                return Ok(fmi3Status::fmi3OK);
+                return Ok(Status::Ok);
             }
             saved::<M>(*slot, "*FMUState")?.clear_magic();
             // NULL first: a panic in the model's Drop still frees the memory while unwinding.
@@ -79,7 +84,7 @@ pub unsafe fn free_fmu_state<M: Fmi3Model>(
             // SAFETY: allocated by Box::into_raw in get_fmu_state or deserialize_fmu_state, tag
             // checked just now; the host gives up the pointer.
             drop(Box::from_raw(p.cast::<SavedState<M>>()));
-            Ok(fmi3Status::fmi3OK)
+            Ok(Status::Ok)
         })
     }
 }
@@ -98,7 +103,7 @@ pub unsafe fn serialized_fmu_state_size<M: Fmi3Model>(
         with_instance::<M>(c, Call::SerializedFMUStateSize, |_| {
             let size = out(size, "size")?;
             *size = serialize(&saved::<M>(state, "FMUState")?.core)?.len();
-            Ok(fmi3Status::fmi3OK)
+            Ok(Status::Ok)
         })
     }
 }
@@ -128,7 +133,7 @@ pub unsafe fn serialize_fmu_state<M: Fmi3Model>(
                 ));
             }
             slice_mut(serialized_state, size, "serializedState")?.copy_from_slice(&bytes);
-            Ok(fmi3Status::fmi3OK)
+            Ok(Status::Ok)
         })
     }
 }
@@ -151,11 +156,15 @@ pub unsafe fn deserialize_fmu_state<M: Fmi3Model>(
             let bytes = slice(serialized_state, size, "serializedState")?;
             let core = deserialize::<M>(bytes)?;
             if slot.is_null() {
-                *slot = Box::into_raw(Box::new(SavedState::<M>::new(core))).cast();
+                *slot = Box::into_raw(Box::new(SavedState::<M>::new(
+                    M::info3().instantiation_token,
+                    core,
+                )))
+                .cast();
             } else {
                 saved::<M>(*slot, "*FMUState")?.core = core;
             }
-            Ok(fmi3Status::fmi3OK)
+            Ok(Status::Ok)
         })
     }
 }

@@ -3,8 +3,10 @@
 
 use serde::{Deserialize, Serialize};
 
+use fmu_core::{Experiment, FmuModel, ModelFault, StepFailure};
+
 use super::*;
-use crate::shared::{FmuModel, StepFailure};
+use crate::logging::Logger;
 use crate::variable::{Kind, ModelInfo, Variability, Variable};
 
 const SIZE: u32 = 1;
@@ -130,54 +132,91 @@ impl Fmi3Model for Fake {
     }
 }
 
+fn new_instance() -> Instance<Fake> {
+    let sink = HostLogger {
+        callback: None,
+        environment: std::ptr::null_mut(),
+    };
+    Instance::new(Logger::new(sink, "fake", false))
+}
+
 fn initialized() -> Instance<Fake> {
-    let mut i = Instance::<Fake>::new(Logger::new(None, std::ptr::null_mut(), "fake", false));
-    i.enter_initialization_mode(None, 0.0, None).unwrap();
-    i.exit_initialization_mode().unwrap();
+    let mut i = new_instance();
+    i.enter_initialization(None, 0.0, None).unwrap();
+    i.exit_initialization_mode(Call::ExitInitializationMode)
+        .unwrap();
     i
 }
 
 #[test]
 fn an_incomplete_step_is_a_discard_that_asks_to_terminate() {
     let mut i = initialized();
-    i.set_float64(&[FAIL_AT], &[0.25]).unwrap();
+    i.set_scalars(
+        &VARIABLES,
+        (&[FAIL_AT], &[0.25]),
+        Kind::Float64,
+        check_float64,
+        Fake::set_reals,
+    )
+    .unwrap();
     let saved = i.core.clone();
-    let report = i.do_step(0.0, 0.5).unwrap();
+    let report = i.step(0.0, 0.5).unwrap();
     assert_eq!(
         report,
         StepReport {
-            status: fmi3Status::fmi3Discard,
+            status: Status::Discard,
             terminate: true,
             last_successful_time: 0.25
         }
     );
     assert_eq!(i.core.time, 0.25);
     assert!(matches!(
-        i.do_step(0.25, 0.1),
-        Err(Fault::TerminateRequested { time }) if time == 0.25
+        i.step(0.25, 0.1),
+        Err(Fault::TerminateRequested { time, .. }) if time == 0.25
     ));
-    assert_eq!(i.terminate().unwrap(), fmi3Status::fmi3OK);
+    assert_eq!(i.terminate(Call::Terminate).unwrap(), Status::Ok);
     i.core = saved;
-    assert_eq!(i.do_step(0.0, 0.2).unwrap().status, fmi3Status::fmi3OK);
+    assert_eq!(i.step(0.0, 0.2).unwrap().status, Status::Ok);
 }
 
 #[test]
 fn array_sizes_follow_the_structural_parameter() {
-    let mut i = Instance::<Fake>::new(Logger::new(None, std::ptr::null_mut(), "fake", false));
+    let mut i = new_instance();
     assert!(
-        i.set_uint64(&[SIZE], &[3]).is_err(),
+        i.set_scalars(
+            &VARIABLES,
+            (&[SIZE], &[3]),
+            Kind::UInt64,
+            check_uint64,
+            write_uint64
+        )
+        .is_err(),
         "only in Configuration Mode"
     );
     i.enter_configuration_mode().unwrap();
     assert!(matches!(
-        i.set_uint64(&[SIZE], &[5]),
+        i.set_scalars(
+            &VARIABLES,
+            (&[SIZE], &[5]),
+            Kind::UInt64,
+            check_uint64,
+            write_uint64
+        ),
         Err(Fault::OutOfRange { .. })
     ));
-    i.set_uint64(&[SIZE], &[3]).unwrap();
+    i.set_scalars(
+        &VARIABLES,
+        (&[SIZE], &[3]),
+        Kind::UInt64,
+        check_uint64,
+        write_uint64,
+    )
+    .unwrap();
     i.exit_configuration_mode().unwrap();
-    i.enter_initialization_mode(None, 0.0, None).unwrap();
-    i.exit_initialization_mode().unwrap();
-    i.do_step(0.0, 0.5).unwrap();
+    i.enter_initialization(None, 0.0, None).unwrap();
+    i.exit_initialization_mode(Call::ExitInitializationMode)
+        .unwrap();
+    i.step(0.0, 0.5).unwrap();
     let mut values = [f64::NAN; 4];
     assert!(matches!(
         i.get_float64(&[VALUES], &mut values[..2]),

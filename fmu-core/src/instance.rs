@@ -1,0 +1,429 @@
+//! One FMU instance in safe Rust, the same for every FMI version: the lifecycle, time keeping,
+//! argument and value checks, and the calls into the model. The version's glue names its states,
+//! its functions and what differs by its standard in a [`Version`]; its C layer turns pointers
+//! into slices, guards against panics and calls these methods.
+
+use crate::categories::{LOG_CALLS, LOG_CATEGORIES, LOG_EVENTS, LOG_STATUS_DISCARD};
+use crate::categories::{LOG_STATUS_ERROR, LOG_STATUS_WARNING};
+use crate::fault::{Fault, Status};
+use crate::logging::{LogSink, Logger};
+use crate::machine::{Function, Lifecycle};
+use crate::model::{Experiment, FmuModel, ModelFault};
+use crate::time::{communication_tolerance, StepGrid};
+use crate::variable::{lookup, TableRow, ValueReference};
+
+/// What an FMI version's glue tells the shared instance: its functions (and through them its
+/// state machine), its logger, its variable table and what differs by its standard.
+pub trait Version: 'static {
+    /// The functions that take an instance; their [`Function::State`] are the version's states.
+    type Call: Function;
+    /// The host's logger callback.
+    type Sink: LogSink;
+    /// A row of the version's variable table.
+    type Row: TableRow;
+
+    /// Tag at the start of every instance, to refuse a pointer that is not one.
+    const INSTANCE_TAG: u64;
+    /// What the message of a refused call adds about the state it leaves the instance in.
+    const AFTER_ERROR_NOTE: &'static str;
+    /// What to call after the FMU asked to terminate ([`Fault::TerminateRequested`]).
+    const RECOVER: &'static str;
+    /// The argument that counts the values of a Get or Set ([`Fault::ValueCount`]).
+    const N_VALUES: &'static str;
+    /// The function that gives the stop time (fmi2SetupExperiment, fmi3EnterInitializationMode).
+    const SETUP_EXPERIMENT: Self::Call;
+
+    /// Whether a Set function may change `variable` in `state` (the standard's rules per
+    /// causality and variability); the fault says why not.
+    fn check_settable(variable: &'static Self::Row, state: State<Self>) -> Result<(), Fault>;
+
+    /// Whether a Get function may read `variable` in `state`.
+    fn check_gettable(variable: &'static Self::Row, state: State<Self>) -> Result<(), Fault>;
+}
+
+/// The lifecycle states of a version.
+pub type State<V> = <<V as Version>::Call as Function>::State;
+
+/// Everything an FMU state saves: the lifecycle state, the model and the time keeping.
+#[derive(Clone, Debug)]
+pub struct Core<M, S> {
+    /// Where the instance is in the state machine.
+    pub state: S,
+    /// The model's values.
+    pub model: M,
+    /// The experiment's tolerance, start and stop time.
+    pub experiment: Experiment,
+    /// Current communication time \[s\].
+    pub time: f64,
+    /// The grid of the current run of equal steps.
+    pub grid: Option<StepGrid>,
+    /// Calculated values need [`FmuModel::calculate_values`] before they are read.
+    pub dirty: bool,
+    /// Set after a step the model could not complete: the FMU asks to end the simulation
+    /// (fmi2Terminated status, fmi3DoStep's terminateSimulation).
+    pub terminated: bool,
+    /// The time \[s\] the last step reached (fmi2LastSuccessfulTime, lastSuccessfulTime).
+    pub last_successful_time: f64,
+}
+
+impl<M: FmuModel, S> Core<M, S> {
+    /// The core right after instantiation or reset, in `state`.
+    pub fn new(state: S) -> Core<M, S> {
+        Core {
+            state,
+            model: M::with_start_values(),
+            experiment: Experiment::default(),
+            time: 0.0,
+            grid: None,
+            dirty: true,
+            terminated: false,
+            last_successful_time: 0.0,
+        }
+    }
+}
+
+/// One instance: what the host's fmi2Component or fmi3Instance points to. `repr(C)` with the tag
+/// first, so the glue can read the tag before anything else of a pointer the host passed.
+#[repr(C)]
+pub struct Instance<V: Version, M> {
+    magic: u64,
+    /// The host's logger and the debug-logging settings (not part of an FMU state).
+    pub logger: Logger<V::Sink>,
+    /// Values, lifecycle state and time.
+    pub core: Core<M, State<V>>,
+}
+
+impl<V: Version, M: FmuModel> Instance<V, M> {
+    /// A new instance in state instantiated, holding the start values.
+    pub fn new(logger: Logger<V::Sink>) -> Instance<V, M> {
+        Instance {
+            magic: V::INSTANCE_TAG,
+            logger,
+            core: Core::new(State::<V>::INSTANTIATED),
+        }
+    }
+
+    /// Whether the tag is intact.
+    pub fn magic_ok(&self) -> bool {
+        self.magic == V::INSTANCE_TAG
+    }
+
+    /// Clears the tag before the memory is freed, so a second FreeInstance is refused while the
+    /// allocator has not reused it.
+    pub fn clear_magic(&mut self) {
+        self.magic = 0;
+    }
+
+    /// Refuses a call the state machine does not allow now.
+    pub fn check_state(&self, call: V::Call) -> Result<(), Fault> {
+        call.check(self.core.state)
+    }
+
+    /// Records a refused call: the version's state after an error, and the log message.
+    pub fn fail(&mut self, call: V::Call, fault: &Fault) {
+        self.core.state = State::<V>::AFTER_ERROR;
+        let message = format!("{}: {fault}{}", call.name(), V::AFTER_ERROR_NOTE);
+        self.logger.log(fault.status(), LOG_STATUS_ERROR, &message);
+    }
+
+    /// A debug message in category logCalls, formatted only if that category is on.
+    pub fn log_call(&self, call: V::Call, arguments: impl FnOnce() -> String) {
+        if self.logger.enabled(LOG_CALLS) {
+            let message = format!("{}({})", call.name(), arguments());
+            self.logger.log(Status::Ok, LOG_CALLS, &message);
+        }
+    }
+
+    /// A debug message in category logEvents.
+    pub fn event(&self, call: V::Call, message: &str) {
+        let message = format!("{}: {message}", call.name());
+        self.logger.log(Status::Ok, LOG_EVENTS, &message);
+    }
+
+    /// SetDebugLogging: a warning names the categories this FMU does not declare.
+    pub fn set_debug_logging(
+        &mut self,
+        call: V::Call,
+        logging_on: bool,
+        categories: &[&str],
+    ) -> Status {
+        let unknown = self.logger.set_debug_logging(logging_on, categories);
+        if unknown.is_empty() {
+            return Status::Ok;
+        }
+        let known: Vec<&str> = LOG_CATEGORIES.iter().map(|c| c.name).collect();
+        let message = format!(
+            "{}: unknown log categories {unknown:?} ignored; this FMU declares {known:?}",
+            call.name()
+        );
+        self.logger
+            .log(Status::Warning, LOG_STATUS_WARNING, &message);
+        Status::Warning
+    }
+
+    /// The experiment (fmi2SetupExperiment, the arguments of fmi3EnterInitializationMode).
+    pub fn setup_experiment(
+        &mut self,
+        tolerance: Option<f64>,
+        start_time: f64,
+        stop_time: Option<f64>,
+    ) -> Result<Status, Fault> {
+        if let Some(tol) = tolerance {
+            if !(tol.is_finite() && tol > 0.0 && tol < 1.0) {
+                let reason = "a relative tolerance must be in (0, 1)";
+                return Err(Fault::invalid("tolerance", tol, reason));
+            }
+        }
+        if !start_time.is_finite() {
+            return Err(Fault::invalid("startTime", start_time, "must be finite"));
+        }
+        if let Some(stop) = stop_time {
+            if !(stop.is_finite() && stop >= start_time) {
+                let reason = format!("must be finite and >= startTime = {start_time}");
+                return Err(Fault::invalid("stopTime", stop, reason));
+            }
+        }
+        let core = &mut self.core;
+        core.experiment = Experiment {
+            start_time,
+            tolerance,
+            stop_time,
+        };
+        core.time = start_time;
+        core.last_successful_time = start_time;
+        core.dirty = true;
+        Ok(Status::Ok)
+    }
+
+    /// EnterInitializationMode.
+    pub fn enter_initialization_mode(&mut self) -> Result<Status, Fault> {
+        self.core.state = State::<V>::INITIALIZATION_MODE;
+        self.core.dirty = true;
+        Ok(Status::Ok)
+    }
+
+    /// ExitInitializationMode: the model builds its start state; stepping follows.
+    pub fn exit_initialization_mode(&mut self, call: V::Call) -> Result<Status, Fault> {
+        let experiment = self.core.experiment;
+        self.core.model.exit_initialization_mode(&experiment)?;
+        let core = &mut self.core;
+        core.state = State::<V>::STEP_MODE;
+        core.time = experiment.start_time;
+        core.last_successful_time = experiment.start_time;
+        core.grid = None;
+        core.terminated = false;
+        core.dirty = true;
+        let tolerance = experiment
+            .tolerance
+            .map_or("model default".into(), |t| t.to_string());
+        let stop = experiment
+            .stop_time
+            .map_or("none".into(), |t| format!("{t} s"));
+        let message = format!(
+            "initialized at t = {} s (tolerance {tolerance}, stop time {stop})",
+            experiment.start_time
+        );
+        self.event(call, &message);
+        Ok(Status::Ok)
+    }
+
+    /// Terminate.
+    pub fn terminate(&mut self, call: V::Call) -> Result<Status, Fault> {
+        self.core.state = State::<V>::TERMINATED;
+        let message = format!("terminated at t = {} s", self.core.time);
+        self.event(call, &message);
+        Ok(Status::Ok)
+    }
+
+    /// Reset: back to instantiated with the start values (logging settings are kept).
+    pub fn reset(&mut self, call: V::Call) -> Result<Status, Fault> {
+        self.core = Core::new(State::<V>::INSTANTIATED);
+        self.event(call, "reset to the start values");
+        Ok(Status::Ok)
+    }
+
+    /// DoStep: integrates exactly to the end of the step (origin + n·h on a grid of equal
+    /// steps), or returns Discard with the time reached and the FMU asking to terminate.
+    pub fn do_step(&mut self, call: V::Call, current: f64, step: f64) -> Result<Status, Fault> {
+        if self.core.terminated && State::<V>::STEP_FAILED.is_none() {
+            return Err(Fault::TerminateRequested {
+                time: self.core.time,
+                recover: V::RECOVER,
+            });
+        }
+        if !(step.is_finite() && step > 0.0) {
+            let reason = "must be finite and > 0";
+            return Err(Fault::invalid("communicationStepSize", step, reason));
+        }
+        let time = self.core.time;
+        let tolerance = communication_tolerance(time, step);
+        let difference = (current - time).abs();
+        if difference.is_nan() || difference > tolerance {
+            return Err(Fault::CommunicationPoint {
+                given: current,
+                expected: time,
+                difference,
+                tolerance,
+            });
+        }
+        let grid = match self.core.grid {
+            Some(g) if (step - g.step).abs() <= 1e-9 * g.step => StepGrid {
+                count: g.count + 1,
+                ..g
+            },
+            _ => StepGrid {
+                origin: time,
+                step,
+                count: 1,
+            },
+        };
+        let end = grid.origin + grid.count as f64 * grid.step;
+        if let Some(stop) = self.core.experiment.stop_time {
+            if end > stop + communication_tolerance(stop, step) {
+                return Err(Fault::PastStopTime {
+                    setup: V::SETUP_EXPERIMENT.name(),
+                    from: time,
+                    step,
+                    end,
+                    stop,
+                });
+            }
+        }
+        #[cfg(feature = "panic-test")]
+        if step == crate::PANIC_TEST_VALUE.abs() {
+            panic!(
+                "panic-test: communicationStepSize = {step} provoked a panic inside {}",
+                call.name()
+            );
+        }
+        let result = self.core.model.do_step(end);
+        let core = &mut self.core;
+        core.dirty = true;
+        let failure = match result {
+            Ok(()) => {
+                core.time = end;
+                core.grid = Some(grid);
+                core.last_successful_time = end;
+                return Ok(Status::Ok);
+            }
+            Err(failure) => failure,
+        };
+        core.time = failure.time_reached;
+        core.grid = None;
+        core.last_successful_time = failure.time_reached;
+        core.terminated = true;
+        if let Some(state) = State::<V>::STEP_FAILED {
+            core.state = state;
+        }
+        let message = format!(
+            "{}: step from {time} s to {end} s not completed, stopped at {} s: {}",
+            call.name(),
+            failure.time_reached,
+            failure.message
+        );
+        self.logger
+            .log(Status::Discard, LOG_STATUS_DISCARD, &message);
+        Ok(Status::Discard)
+    }
+
+    /// The number of values a variable holds now: 1 for a scalar, the value of its structural
+    /// parameter for an array.
+    pub fn size_of(&self, v: &V::Row) -> Result<usize, Fault> {
+        let Some(dimension) = v.dimension() else {
+            return Ok(1);
+        };
+        let n = self.core.model.get_integer(dimension)?;
+        usize::try_from(n).map_err(|_| {
+            let cause = "a structural parameter must not be negative";
+            Fault::Model(ModelFault::new(format!(
+                "the size of {} is {n}: {cause}",
+                crate::variable::Described::label(v)
+            )))
+        })
+    }
+
+    /// Checks, without allocating (the getters run every step), every value reference (type,
+    /// state, the count of values `n_values`: arrays count all their elements) and recalculates
+    /// the calculated values if any is asked for and they are stale.
+    pub fn prepare_get(
+        &mut self,
+        table: &'static [V::Row],
+        vrs: &[ValueReference],
+        kind: <V::Row as TableRow>::Kind,
+        n_values: usize,
+    ) -> Result<(), Fault> {
+        let mut needed = 0usize;
+        let mut calculated = false;
+        for vr in vrs {
+            let v = lookup(table, *vr, kind)?;
+            V::check_gettable(v, self.core.state)?;
+            needed = needed.saturating_add(self.size_of(v)?);
+            calculated |= v.is_calculated();
+        }
+        if needed != n_values {
+            return Err(Fault::ValueCount {
+                argument: V::N_VALUES,
+                given: n_values,
+                n_vr: vrs.len(),
+                needed,
+            });
+        }
+        if calculated && self.core.dirty {
+            let experiment = self.core.experiment;
+            self.core.model.calculate_values(&experiment)?;
+            self.core.dirty = false;
+        }
+        Ok(())
+    }
+
+    /// A getter of scalars: every value read with `read` after [`Instance::prepare_get`]; stops
+    /// at the first refusal.
+    pub fn get_scalars<T>(
+        &mut self,
+        table: &'static [V::Row],
+        vrs: &[ValueReference],
+        values: &mut [T],
+        kind: <V::Row as TableRow>::Kind,
+        read: impl Fn(&M, ValueReference) -> Result<T, ModelFault>,
+    ) -> Result<Status, Fault> {
+        self.prepare_get(table, vrs, kind, values.len())?;
+        for (vr, out) in vrs.iter().zip(values.iter_mut()) {
+            *out = read(&self.core.model, *vr)?;
+        }
+        Ok(Status::Ok)
+    }
+
+    /// A setter of scalars: checks, without allocating (the inputs are set every step), that every
+    /// value reference names a scalar of this kind that may be set now, that there is one value
+    /// per reference and that `check` accepts each value; then `apply` sets them all or none.
+    pub fn set_scalars<T: Copy>(
+        &mut self,
+        table: &'static [V::Row],
+        (vrs, values): (&[ValueReference], &[T]),
+        kind: <V::Row as TableRow>::Kind,
+        check: impl Fn(&'static V::Row, T) -> Result<(), Fault>,
+        apply: impl FnOnce(&mut M, &[ValueReference], &[T]) -> Result<(), ModelFault>,
+    ) -> Result<Status, Fault> {
+        for vr in vrs {
+            let v = lookup(table, *vr, kind)?;
+            V::check_settable(v, self.core.state)?;
+            if v.dimension().is_some() {
+                return Err(Fault::Unsupported("setting array variables"));
+            }
+        }
+        if values.len() != vrs.len() {
+            return Err(Fault::ValueCount {
+                argument: V::N_VALUES,
+                given: values.len(),
+                n_vr: vrs.len(),
+                needed: vrs.len(),
+            });
+        }
+        for (vr, x) in vrs.iter().zip(values) {
+            check(lookup(table, *vr, kind)?, *x)?;
+        }
+        apply(&mut self.core.model, vrs, values)?;
+        self.core.dirty = true;
+        Ok(Status::Ok)
+    }
+}
