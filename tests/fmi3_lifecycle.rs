@@ -3,14 +3,15 @@
 //! with the function and the reason logged, leaves the values unchanged and puts the instance in
 //! Terminated, from which fmi3SetFMUState or fmi3Reset bring it back.
 
-mod fmi3_common;
+#[path = "fmi/harness/mod.rs"]
+mod harness;
 
 use std::ffi::{CStr, CString};
 use std::ptr;
 
 use bearing::fmu::variables::{vr, INSTANTIATION_TOKEN};
 use bearing::fmu::*;
-use fmi3_common::*;
+use harness::fmi3::*;
 
 /// The independent variable `time`.
 const TIME: u32 = 0;
@@ -139,36 +140,29 @@ fn calls_outside_the_state_machine_are_refused_and_change_nothing() {
     let f = Fmu3::initialized(0.0, Some(0.001));
     let saved = f.get_state();
     // Fixed parameters cannot change in Step Mode; inputs can.
-    assert_eq!(f.set_f64(&[vr::DAMPING], &[100.0]), ERROR);
-    assert!(f
-        .log
-        .last_error()
-        .contains("damping (vr 20) cannot be set in state Step Mode"));
+    f.refused(
+        f.set_f64(&[vr::DAMPING], &[100.0]),
+        "damping (vr 20) cannot be set in state Step Mode",
+    );
     assert_eq!(f.f64(vr::DAMPING), 200.0);
     assert_eq!(f.set_f64(&[vr::LOAD_X], &[400.0]), ERROR, "Terminated now");
     assert_eq!(f.set_state(saved), OK);
     assert_eq!(f.set_f64(&[vr::LOAD_X], &[400.0]), OK);
     // A refused value in a multi-value set changes none of them.
-    assert_eq!(
+    f.refused(
         f.set_f64(&[vr::LOAD_Y, vr::DEFECT_WIDTH], &[50.0, -1.0]),
-        ERROR
+        "defect_width (vr 4) = -1 is outside its range [0, +inf)",
     );
-    assert!(f
-        .log
-        .last_error()
-        .contains("defect_width (vr 4) = -1 is outside its range [0, +inf)"));
     assert_eq!(f.f64s(&[vr::LOAD_X, vr::LOAD_Y]), [400.0, 0.0]);
     assert_eq!(f.set_state(saved), OK);
     assert_eq!(f.f64(vr::LOAD_X), 300.0, "the saved input came back");
     // Time: the communication point must match, the stop time holds.
-    assert_eq!(f.do_step(0.5, 1e-4).status, ERROR);
-    assert!(f
-        .log
-        .last_error()
-        .contains("does not match the instance's time 0"));
+    f.refused(
+        f.do_step(0.5, 1e-4).status,
+        "does not match the instance's time 0",
+    );
     assert_eq!(f.set_state(saved), OK);
-    assert_eq!(f.do_step(0.0, 0.002).status, ERROR);
-    assert!(f.log.last_error().contains("past the stop time 0.001 s"));
+    f.refused(f.do_step(0.0, 0.002).status, "past the stop time 0.001 s");
     assert_eq!(f.set_state(saved), OK);
     assert_eq!(f.do_step(0.0, 0.001).status, OK);
     assert_eq!(
@@ -193,26 +187,20 @@ fn functions_of_other_interfaces_refuse_with_their_name() {
             .last_error()
             .starts_with("[bearing] fmi3EnterEventMode: illegal call sequence"));
         assert_eq!(fmi3Reset(f.c), OK);
-        assert_eq!(fmi3SetTime(f.c, 1.0), ERROR);
-        assert!(f.log.last_error().contains("fmi3SetTime"));
+        f.refused(fmi3SetTime(f.c, 1.0), "fmi3SetTime");
         assert_eq!(fmi3Reset(f.c), OK);
         let mut n = 0usize;
-        assert_eq!(
+        f.refused(
             fmi3GetNumberOfVariableDependencies(f.c, vr::X, &mut n),
-            ERROR
+            "providesPerElementDependencies = false",
         );
-        assert!(f
-            .log
-            .last_error()
-            .contains("providesPerElementDependencies = false"));
         assert_eq!(fmi3Reset(f.c), OK);
         let vrs = [vr::X];
         let mut value = 0.0f32;
-        assert_eq!(fmi3GetFloat32(f.c, vrs.as_ptr(), 1, &mut value, 1), ERROR);
-        assert!(f
-            .log
-            .last_error()
-            .contains("x (vr 100) is a Float64, not a Float32"));
+        f.refused(
+            fmi3GetFloat32(f.c, vrs.as_ptr(), 1, &mut value, 1),
+            "x (vr 100) is a Float64, not a Float32",
+        );
         assert_eq!(
             fmi3GetFloat32(f.c, ptr::null(), 0, ptr::null_mut(), 0),
             OK,
@@ -225,11 +213,10 @@ fn functions_of_other_interfaces_refuse_with_their_name() {
 fn ball_count_is_a_structural_parameter_set_in_configuration_mode() {
     let f = Fmu3::new();
     assert_eq!(f.get_u64(&[vr::BALL_COUNT]), (OK, vec![9]));
-    assert_eq!(f.set_u64(&[vr::BALL_COUNT], &[12]), ERROR);
-    assert!(f
-        .log
-        .last_error()
-        .contains("call fmi3EnterConfigurationMode in Instantiated first"));
+    f.refused(
+        f.set_u64(&[vr::BALL_COUNT], &[12]),
+        "call fmi3EnterConfigurationMode in Instantiated first",
+    );
     assert_eq!(f.reset(), OK);
     assert_eq!(f.enter_configuration(), OK);
     assert_eq!(
@@ -239,11 +226,10 @@ fn ball_count_is_a_structural_parameter_set_in_configuration_mode() {
     );
     assert_eq!(f.reset(), OK);
     assert_eq!(f.enter_configuration(), OK);
-    assert_eq!(f.set_u64(&[vr::BALL_COUNT], &[65]), ERROR);
-    assert!(f
-        .log
-        .last_error()
-        .contains("ball_count (vr 10) = 65 is outside its range [3, 64]"));
+    f.refused(
+        f.set_u64(&[vr::BALL_COUNT], &[65]),
+        "ball_count (vr 10) = 65 is outside its range [3, 64]",
+    );
     assert_eq!(f.reset(), OK);
     assert_eq!(f.enter_configuration(), OK);
     assert_eq!(f.set_u64(&[vr::BALL_COUNT], &[12]), OK);
@@ -256,11 +242,10 @@ fn ball_count_is_a_structural_parameter_set_in_configuration_mode() {
         assert_eq!(f.do_step(k as f64 * h, h).status, OK);
     }
     // ball_loads has ball_count elements; nValues must count them all.
-    assert_eq!(f.get_f64_n(&[vr::BALL_LOADS], 9).0, ERROR);
-    assert!(f
-        .log
-        .last_error()
-        .contains("nValues = 9, but the 1 value references need 12 values"));
+    f.refused(
+        f.get_f64_n(&[vr::BALL_LOADS], 9).0,
+        "nValues = 9, but the 1 value references need 12 values",
+    );
     assert_eq!(f.reset(), OK);
     let f = Fmu3::initialized(0.0, None);
     // At the start state and after steps (where the loads are computed on request).

@@ -4,11 +4,12 @@
 
 #![cfg(feature = "panic-test")]
 
-mod fmi3_common;
+#[path = "fmi/harness/mod.rs"]
+mod harness;
 
 use bearing::fmu::variables::vr;
 use fmi3::PANIC_TEST_VALUE;
-use fmi3_common::*;
+use harness::fmi3::*;
 
 #[test]
 fn a_panic_in_a_set_is_an_error_and_changes_nothing() {

@@ -2,34 +2,24 @@
 //! also in a fresh instance; every truncation and every single-bit flip of the serialized bytes
 //! is refused with the failed check named, and the refusal changes no value.
 
-mod fmi3_common;
+#[path = "fmi/harness/mod.rs"]
+mod harness;
 
 use bearing::fmu::variables::vr;
 use bearing::fmu::REAL_OUTPUTS;
-use fmi3_common::*;
-
-const H: f64 = 1.0 / 12_000.0;
-
-fn outputs_after(f: &Fmu3, from_step: usize, steps: usize) -> Vec<u64> {
-    let mut bits = Vec::new();
-    for k in from_step..from_step + steps {
-        assert_eq!(f.do_step(k as f64 * H, H).status, OK);
-        bits.extend(f.f64s(&REAL_OUTPUTS).iter().map(|x| x.to_bits()));
-    }
-    bits
-}
+use harness::fmi3::*;
 
 #[test]
 fn saved_and_serialized_states_continue_bit_for_bit() {
     let f = Fmu3::initialized(0.0, None);
     assert_eq!(f.set_f64(&[vr::LOAD_Y], &[120.0]), OK);
-    outputs_after(&f, 0, 60);
+    f.output_bits(0, 60);
     let saved = f.get_state();
     let bytes = f.serialize(saved);
-    let reference = outputs_after(&f, 60, 60);
+    let reference = f.output_bits(60, 60);
 
     assert_eq!(f.set_state(saved), OK);
-    assert_eq!(outputs_after(&f, 60, 60), reference, "fmi3SetFMUState");
+    assert_eq!(f.output_bits(60, 60), reference, "fmi3SetFMUState");
 
     // A fresh instance, in Instantiated, restored from the bytes.
     let g = Fmu3::new();
@@ -37,7 +27,7 @@ fn saved_and_serialized_states_continue_bit_for_bit() {
     assert_eq!(g.set_state(restored), OK);
     assert_eq!(g.f64(vr::LOAD_Y), 120.0);
     assert_eq!(
-        outputs_after(&g, 60, 60),
+        g.output_bits(60, 60),
         reference,
         "deserialized in another instance"
     );
@@ -62,7 +52,7 @@ fn saved_and_serialized_states_continue_bit_for_bit() {
 #[test]
 fn every_truncation_and_bit_flip_is_refused_and_changes_nothing() {
     let f = Fmu3::initialized(0.0, None);
-    outputs_after(&f, 0, 24);
+    f.output_bits(0, 24);
     let saved = f.get_state();
     let bytes = f.serialize(saved);
     let values = f.f64s(&REAL_OUTPUTS);
@@ -103,11 +93,8 @@ fn every_truncation_and_bit_flip_is_refused_and_changes_nothing() {
 fn foreign_and_freed_state_pointers_are_refused() {
     let f = Fmu3::initialized(0.0, None);
     let mut not_a_state = [0u64; 8];
-    assert_eq!(f.set_state(not_a_state.as_mut_ptr().cast()), ERROR);
-    assert!(f
-        .log
-        .last_error()
-        .contains("is not an FMU state of this FMU"));
+    let status = f.set_state(not_a_state.as_mut_ptr().cast());
+    f.refused(status, "is not an FMU state of this FMU");
     assert_eq!(f.reset(), OK);
     assert_eq!(f.set_state(f.c), ERROR, "an instance is not a state");
     assert_eq!(f.reset(), OK);

@@ -12,108 +12,43 @@ use fmi2::{
 };
 use serde::{Deserialize, Serialize};
 
-/// The fake model's value references.
-pub mod fake_vr {
-    pub const GAIN: u32 = 1;
-    pub const RATE: u32 = 2;
-    pub const COUNT: u32 = 3;
-    pub const ENABLED: u32 = 4;
-    pub const U: u32 = 5;
-    pub const Y: u32 = 6;
-    pub const TWICE_GAIN: u32 = 7;
-    pub const STEPS: u32 = 8;
-    pub const HEALTHY: u32 = 9;
+/// Writes the fake model's value references ([`fake_vr`]) and its [`FAKE_VARIABLES`] from one
+/// table, as the generator does for a real FMU from its variables.toml.
+macro_rules! fake_variables {
+    ($($vr:literal $constant:ident $name:literal: $kind:ident $causality:ident $variability:ident
+        $start:expr, $min:expr, $max:expr;)*) => {
+        /// The fake model's value references.
+        pub mod fake_vr {
+            $(pub const $constant: u32 = $vr;)*
+        }
+
+        pub static FAKE_VARIABLES: [Variable; [$($vr),*].len()] = [$(Variable {
+            name: $name,
+            value_reference: $vr,
+            kind: Kind::$kind,
+            causality: Causality::$causality,
+            variability: Variability::$variability,
+            start: $start,
+            min: $min,
+            max: $max,
+            unit: None,
+            description: "fake",
+        }),*];
+    };
 }
 
-const fn var(
-    (name, value_reference, kind): (&'static str, u32, Kind),
-    causality: Causality,
-    variability: Variability,
-    start: Start,
-    (min, max): (Option<f64>, Option<f64>),
-) -> Variable {
-    Variable {
-        name,
-        value_reference,
-        kind,
-        causality,
-        variability,
-        start,
-        min,
-        max,
-        unit: None,
-        description: "fake",
-    }
+// value reference, constant, name: kind, causality, variability, start, min, max
+fake_variables! {
+    1 GAIN "gain": Real Parameter Fixed Start::Real(2.0), Some(0.0), Some(10.0);
+    2 RATE "rate": Real Parameter Tunable Start::Real(1.0), None, None;
+    3 COUNT "count": Integer Parameter Fixed Start::Integer(3), Some(1.0), Some(5.0);
+    4 ENABLED "enabled": Boolean Parameter Fixed Start::Boolean(true), None, None;
+    5 U "u": Real Input Continuous Start::Real(0.0), None, None;
+    6 Y "y": Real Output Continuous Start::None, None, None;
+    7 TWICE_GAIN "twice_gain": Real CalculatedParameter Fixed Start::None, None, None;
+    8 STEPS "steps": Integer Output Discrete Start::None, None, None;
+    9 HEALTHY "ok": Boolean Output Discrete Start::None, None, None;
 }
-
-use Causality::{CalculatedParameter, Input, Output, Parameter};
-use Variability::{Continuous, Discrete, Fixed, Tunable};
-
-pub static FAKE_VARIABLES: [Variable; 9] = [
-    var(
-        ("gain", 1, Kind::Real),
-        Parameter,
-        Fixed,
-        Start::Real(2.0),
-        (Some(0.0), Some(10.0)),
-    ),
-    var(
-        ("rate", 2, Kind::Real),
-        Parameter,
-        Tunable,
-        Start::Real(1.0),
-        (None, None),
-    ),
-    var(
-        ("count", 3, Kind::Integer),
-        Parameter,
-        Fixed,
-        Start::Integer(3),
-        (Some(1.0), Some(5.0)),
-    ),
-    var(
-        ("enabled", 4, Kind::Boolean),
-        Parameter,
-        Fixed,
-        Start::Boolean(true),
-        (None, None),
-    ),
-    var(
-        ("u", 5, Kind::Real),
-        Input,
-        Continuous,
-        Start::Real(0.0),
-        (None, None),
-    ),
-    var(
-        ("y", 6, Kind::Real),
-        Output,
-        Continuous,
-        Start::None,
-        (None, None),
-    ),
-    var(
-        ("twice_gain", 7, Kind::Real),
-        CalculatedParameter,
-        Fixed,
-        Start::None,
-        (None, None),
-    ),
-    var(
-        ("steps", 8, Kind::Integer),
-        Output,
-        Discrete,
-        Start::None,
-        (None, None),
-    ),
-    var(
-        ("ok", 9, Kind::Boolean),
-        Output,
-        Discrete,
-        Start::None,
-        (None, None),
-    ),
-];
 
 const EXPERIMENT: DefaultExperiment = DefaultExperiment {
     start_time: 0.0,
@@ -168,6 +103,15 @@ fn trip(method: &'static str) {
     }
 }
 
+/// The model's one settable variable of a type: `*field = value` if `vr` is `its_vr`.
+fn set_only<T>(field: &mut T, its_vr: u32, vr: u32, value: T) -> Result<(), ModelFault> {
+    if vr != its_vr {
+        return Err(ModelFault::new("not settable"));
+    }
+    *field = value;
+    Ok(())
+}
+
 #[derive(Debug, PartialEq, Serialize, Deserialize)]
 pub struct Fake<const OTHER: bool = false> {
     pub gain: f64,
@@ -184,6 +128,24 @@ pub struct Fake<const OTHER: bool = false> {
 
 /// The fake model under another GUID.
 pub type Other = Fake<true>;
+
+impl<const OTHER: bool> Fake<OTHER> {
+    /// The current value of `vr`, typed (`Start::None` for no such variable).
+    fn value(&self, vr: u32) -> Start {
+        match vr {
+            fake_vr::GAIN => Start::Real(self.gain),
+            fake_vr::RATE => Start::Real(self.rate),
+            fake_vr::U => Start::Real(self.u),
+            fake_vr::Y => Start::Real(self.y),
+            fake_vr::TWICE_GAIN => Start::Real(self.twice_gain),
+            fake_vr::COUNT => Start::Integer(self.count),
+            fake_vr::STEPS => Start::Integer(self.steps),
+            fake_vr::ENABLED => Start::Boolean(self.enabled),
+            fake_vr::HEALTHY => Start::Boolean(self.steps < 1000),
+            _ => Start::None,
+        }
+    }
+}
 
 impl<const OTHER: bool> Clone for Fake<OTHER> {
     fn clone(&self) -> Self {
@@ -243,50 +205,36 @@ impl<const OTHER: bool> FmuModel for Fake<OTHER> {
 
     fn set_integer(&mut self, vr: u32, value: i32) -> Result<(), ModelFault> {
         trip("set_integer");
-        match vr {
-            fake_vr::COUNT => self.count = value,
-            _ => return Err(ModelFault::new("not settable")),
-        }
-        Ok(())
+        set_only(&mut self.count, fake_vr::COUNT, vr, value)
     }
 
     fn set_boolean(&mut self, vr: u32, value: bool) -> Result<(), ModelFault> {
         trip("set_boolean");
-        match vr {
-            fake_vr::ENABLED => self.enabled = value,
-            _ => return Err(ModelFault::new("not settable")),
-        }
-        Ok(())
+        set_only(&mut self.enabled, fake_vr::ENABLED, vr, value)
     }
 
     fn get_real(&self, vr: u32) -> Result<f64, ModelFault> {
         trip("get_real");
-        Ok(match vr {
-            fake_vr::GAIN => self.gain,
-            fake_vr::RATE => self.rate,
-            fake_vr::U => self.u,
-            fake_vr::Y => self.y,
-            fake_vr::TWICE_GAIN => self.twice_gain,
-            _ => return Err(ModelFault::new("no such Real")),
-        })
+        match self.value(vr) {
+            Start::Real(x) => Ok(x),
+            _ => Err(ModelFault::new("no such Real")),
+        }
     }
 
     fn get_integer(&self, vr: u32) -> Result<i32, ModelFault> {
         trip("get_integer");
-        Ok(match vr {
-            fake_vr::COUNT => self.count,
-            fake_vr::STEPS => self.steps,
-            _ => return Err(ModelFault::new("no such Integer")),
-        })
+        match self.value(vr) {
+            Start::Integer(i) => Ok(i),
+            _ => Err(ModelFault::new("no such Integer")),
+        }
     }
 
     fn get_boolean(&self, vr: u32) -> Result<bool, ModelFault> {
         trip("get_boolean");
-        Ok(match vr {
-            fake_vr::ENABLED => self.enabled,
-            fake_vr::HEALTHY => self.steps < 1000,
-            _ => return Err(ModelFault::new("no such Boolean")),
-        })
+        match self.value(vr) {
+            Start::Boolean(b) => Ok(b),
+            _ => Err(ModelFault::new("no such Boolean")),
+        }
     }
 
     fn calculate_values(&mut self, _experiment: &Experiment) -> Result<(), ModelFault> {

@@ -1,28 +1,47 @@
-//! The host's side of the FMI logger: the callbacks a test passes to fmi2Instantiate and the
-//! messages they capture.
+//! The host's side of the FMI logger: the messages an instance sent, of either FMI version, and
+//! the callbacks a test passes to fmi2Instantiate (FMI 3.0's logger is in [`super::fmi3`]).
 
 use std::ffi::{c_char, c_void, CStr};
 use std::sync::Mutex;
 
 use fmi2::types::*;
+use fmi3::types::fmi3Status;
+
+/// The status type of an FMI version, as a host receives it.
+pub trait Status: Copy + PartialEq + std::fmt::Debug {
+    const ERROR: Self;
+}
+impl Status for fmi2Status {
+    const ERROR: Self = fmi2Status::fmi2Error;
+}
+impl Status for fmi3Status {
+    const ERROR: Self = fmi3Status::fmi3Error;
+}
 
 /// One message the FMU sent.
 #[derive(Clone, Debug)]
-pub struct Entry {
+pub struct Entry<S = fmi2Status> {
+    /// The instance name passed (FMI 2.0; empty from FMI 3.0, whose logger has none).
     pub instance: String,
-    pub status: fmi2Status,
+    pub status: S,
     pub category: String,
-    /// The printf format passed: this FMU must always pass "%s".
+    /// The printf format passed: an FMI 2.0 FMU must always pass "%s" (empty from FMI 3.0).
     pub format: String,
     pub message: String,
 }
 
 /// The messages one instance sent.
-#[derive(Default)]
-pub struct Log(pub Mutex<Vec<Entry>>);
+#[derive(Debug)]
+pub struct Log<S = fmi2Status>(pub Mutex<Vec<Entry<S>>>);
 
-impl Log {
-    pub fn entries(&self) -> Vec<Entry> {
+impl<S> Default for Log<S> {
+    fn default() -> Self {
+        Log(Mutex::default())
+    }
+}
+
+impl<S: Status> Log<S> {
+    pub fn entries(&self) -> Vec<Entry<S>> {
         self.0.lock().unwrap().clone()
     }
     pub fn clear(&self) {
@@ -32,22 +51,23 @@ impl Log {
         self.0.lock().unwrap().len()
     }
     /// Messages with this status, oldest first.
-    pub fn with_status(&self, status: fmi2Status) -> Vec<String> {
+    pub fn with_status(&self, status: S) -> Vec<String> {
         self.entries()
             .into_iter()
             .filter(|e| e.status == status)
             .map(|e| e.message)
             .collect()
     }
-    /// The last fmi2Error message; panics if there is none.
+    /// The last error message; panics if there is none.
     pub fn last_error(&self) -> String {
-        self.with_status(fmi2Status::fmi2Error)
+        self.with_status(S::ERROR)
             .pop()
-            .expect("an fmi2Error message was logged")
+            .expect("an error message was logged")
     }
 }
 
-fn text(p: *const c_char) -> String {
+/// A string the FMU passed.
+pub(super) fn text(p: *const c_char) -> String {
     if p.is_null() {
         "<NULL>".into()
     } else {
@@ -65,7 +85,7 @@ extern "C" fn capture(
     message: fmi2String,
 ) {
     // SAFETY: env is the &Log given in `callbacks`, alive as long as the instance.
-    let log = unsafe { &*(env as *const Log) };
+    let log = unsafe { &*(env as *const Log<fmi2Status>) };
     log.0.lock().unwrap().push(Entry {
         instance: text(instance),
         status,

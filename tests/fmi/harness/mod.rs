@@ -2,11 +2,13 @@
 //! ([`fake`]), the function table a host calls through ([`functions`]), and [`Fmu`], one
 //! instance driven through that table that can also look inside itself to prove that a refused
 //! call changed nothing. Plus the shared tools: [`assert_refused`], the standard's table of
-//! allowed calls ([`allowed`]), one seeded [`Rng`], [`env_or`] and a [`watchdog`].
+//! allowed calls ([`allowed`]), one seeded [`Rng`], [`env_or`] and a [`watchdog`]. The FMI 3.0
+//! suites (tests/fmi3_*.rs) drive the bearing through [`fmi3::Fmu3`], with the same log.
 
-#![allow(dead_code, unused_imports)] // tests/fmi_allocation.rs uses a part of it
+#![allow(dead_code, unused_imports)] // the binaries outside tests/fmi/ use a part of it
 
 pub mod fake;
+pub mod fmi3;
 pub mod functions;
 pub mod host;
 

@@ -1,60 +1,26 @@
 //! The FMI 3.0 host of the fmi3_* suites: instantiates the bearing through its exported fmi3*
-//! functions (the same C symbols an importer resolves), captures its log messages and wraps the
-//! calls the tests make. FMI 3.0's logger takes plain text and the value functions take nValues,
-//! so this is a harness of its own beside the FMI 2.0 one.
+//! functions (the same C symbols an importer resolves), captures its log messages in the
+//! harness's [`Log`] and wraps the calls the tests make. FMI 3.0's value functions take nValues
+//! and report more from a step, so [`Fmu3`] stands beside the FMI 2.0 [`super::Fmu`].
 
-#![allow(dead_code)]
-
-use std::ffi::{c_char, c_void, CStr, CString};
+use std::ffi::{c_void, CString};
 use std::ptr;
-use std::sync::Mutex;
 
 use bearing::fmu::variables::INSTANTIATION_TOKEN;
 use bearing::fmu::*;
-use fmi3::types::*;
+pub use fmi3::types::*;
+
+use super::host::text;
+pub use super::host::{Entry, Log as HostLog};
 
 pub const OK: fmi3Status = fmi3Status::fmi3OK;
 pub const ERROR: fmi3Status = fmi3Status::fmi3Error;
 
-/// One message the FMU sent.
-#[derive(Clone, Debug)]
-pub struct Entry {
-    pub status: fmi3Status,
-    pub category: String,
-    pub message: String,
-}
+/// 12 kHz, the CWRU sampling rate: the usual communication step \[s\].
+pub const H: f64 = super::H;
 
-/// The messages of one instance.
-#[derive(Debug, Default)]
-pub struct Log(pub Mutex<Vec<Entry>>);
-
-impl Log {
-    pub fn entries(&self) -> Vec<Entry> {
-        self.0.lock().unwrap().clone()
-    }
-    pub fn with_status(&self, status: fmi3Status) -> Vec<String> {
-        self.entries()
-            .into_iter()
-            .filter(|e| e.status == status)
-            .map(|e| e.message)
-            .collect()
-    }
-    /// The last fmi3Error message; panics if there is none.
-    pub fn last_error(&self) -> String {
-        self.with_status(ERROR)
-            .pop()
-            .expect("an fmi3Error message was logged")
-    }
-}
-
-fn text(p: *const c_char) -> String {
-    if p.is_null() {
-        "<NULL>".into()
-    } else {
-        // SAFETY: the FMU passes NUL-terminated strings.
-        unsafe { CStr::from_ptr(p) }.to_string_lossy().into_owned()
-    }
-}
+/// The messages of one FMI 3.0 instance.
+pub type Log = HostLog<fmi3Status>;
 
 /// The host's fmi3LogMessageCallback: the environment is the instance's `Log`.
 pub unsafe extern "C" fn log_message(
@@ -66,8 +32,10 @@ pub unsafe extern "C" fn log_message(
     // SAFETY: every instance of this harness passes a pointer to its boxed Log.
     let log = unsafe { &*environment.cast::<Log>() };
     log.0.lock().unwrap().push(Entry {
+        instance: String::new(),
         status,
         category: text(category),
+        format: String::new(),
         message: text(message),
     });
 }
@@ -81,6 +49,13 @@ pub struct Step {
     pub early_return: bool,
     pub last_successful_time: f64,
 }
+
+/// An exported fmi3Get<Type>.
+pub type Getter<T> =
+    unsafe extern "C" fn(fmi3Instance, *const u32, usize, *mut T, usize) -> fmi3Status;
+/// An exported fmi3Set<Type>.
+pub type Setter<T> =
+    unsafe extern "C" fn(fmi3Instance, *const u32, usize, *const T, usize) -> fmi3Status;
 
 /// One instance of the bearing; freed on drop.
 pub struct Fmu3 {
@@ -203,12 +178,36 @@ impl Fmu3 {
         }
     }
 
+    /// fmi3Get<Type> of `vrs` with nValues = `n`, the values first filled with `fill`.
+    pub fn get<T: Clone>(
+        &self,
+        getter: Getter<T>,
+        vrs: &[u32],
+        n: usize,
+        fill: T,
+    ) -> (fmi3Status, Vec<T>) {
+        let mut values = vec![fill; n];
+        // SAFETY: arrays of the given lengths.
+        let s = unsafe { getter(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr(), n) };
+        (s, values)
+    }
+    /// fmi3Set<Type> of `vrs` to `values` (nValues = their count).
+    pub fn set<T>(&self, setter: Setter<T>, vrs: &[u32], values: &[T]) -> fmi3Status {
+        // SAFETY: arrays of the given lengths.
+        unsafe {
+            setter(
+                self.c,
+                vrs.as_ptr(),
+                vrs.len(),
+                values.as_ptr(),
+                values.len(),
+            )
+        }
+    }
+
     /// fmi3GetFloat64 with nValues = `n`.
     pub fn get_f64_n(&self, vrs: &[u32], n: usize) -> (fmi3Status, Vec<f64>) {
-        let mut values = vec![f64::NAN; n];
-        // SAFETY: arrays of the given lengths.
-        let s = unsafe { fmi3GetFloat64(self.c, vrs.as_ptr(), vrs.len(), values.as_mut_ptr(), n) };
-        (s, values)
+        self.get(fmi3GetFloat64, vrs, n, f64::NAN)
     }
     /// fmi3GetFloat64 of scalars.
     pub fn f64s(&self, vrs: &[u32]) -> Vec<f64> {
@@ -220,87 +219,48 @@ impl Fmu3 {
         self.f64s(&[vr])[0]
     }
     pub fn set_f64(&self, vrs: &[u32], values: &[f64]) -> fmi3Status {
-        // SAFETY: arrays of the given lengths.
-        unsafe {
-            fmi3SetFloat64(
-                self.c,
-                vrs.as_ptr(),
-                vrs.len(),
-                values.as_ptr(),
-                values.len(),
-            )
-        }
+        self.set(fmi3SetFloat64, vrs, values)
     }
     pub fn get_i32(&self, vrs: &[u32]) -> (fmi3Status, Vec<i32>) {
-        let mut values = vec![i32::MIN; vrs.len()];
-        // SAFETY: arrays of the given lengths.
-        let s = unsafe {
-            fmi3GetInt32(
-                self.c,
-                vrs.as_ptr(),
-                vrs.len(),
-                values.as_mut_ptr(),
-                vrs.len(),
-            )
-        };
-        (s, values)
+        self.get(fmi3GetInt32, vrs, vrs.len(), i32::MIN)
     }
     pub fn set_i32(&self, vrs: &[u32], values: &[i32]) -> fmi3Status {
-        // SAFETY: arrays of the given lengths.
-        unsafe {
-            fmi3SetInt32(
-                self.c,
-                vrs.as_ptr(),
-                vrs.len(),
-                values.as_ptr(),
-                values.len(),
-            )
-        }
+        self.set(fmi3SetInt32, vrs, values)
     }
     pub fn get_u64(&self, vrs: &[u32]) -> (fmi3Status, Vec<u64>) {
-        let mut values = vec![u64::MAX; vrs.len()];
-        // SAFETY: arrays of the given lengths.
-        let s = unsafe {
-            fmi3GetUInt64(
-                self.c,
-                vrs.as_ptr(),
-                vrs.len(),
-                values.as_mut_ptr(),
-                vrs.len(),
-            )
-        };
-        (s, values)
+        self.get(fmi3GetUInt64, vrs, vrs.len(), u64::MAX)
     }
     pub fn set_u64(&self, vrs: &[u32], values: &[u64]) -> fmi3Status {
-        // SAFETY: arrays of the given lengths.
-        unsafe {
-            fmi3SetUInt64(
-                self.c,
-                vrs.as_ptr(),
-                vrs.len(),
-                values.as_ptr(),
-                values.len(),
-            )
-        }
+        self.set(fmi3SetUInt64, vrs, values)
     }
     pub fn get_bool(&self, vrs: &[u32]) -> (fmi3Status, Vec<bool>) {
-        let mut values = vec![9u8; vrs.len()];
-        // SAFETY: arrays of the given lengths.
-        let s = unsafe {
-            fmi3GetBoolean(
-                self.c,
-                vrs.as_ptr(),
-                vrs.len(),
-                values.as_mut_ptr(),
-                vrs.len(),
-            )
-        };
+        let (s, values) = self.get(fmi3GetBoolean, vrs, vrs.len(), 9u8);
         (s, values.iter().map(|b| *b != 0).collect())
     }
     pub fn set_bool(&self, vrs: &[u32], values: &[bool]) -> fmi3Status {
         let bytes: Vec<u8> = values.iter().map(|b| u8::from(*b)).collect();
-        // SAFETY: arrays of the given lengths.
-        unsafe { fmi3SetBoolean(self.c, vrs.as_ptr(), vrs.len(), bytes.as_ptr(), bytes.len()) }
+        self.set(fmi3SetBoolean, vrs, &bytes)
+    }
+
+    /// Asserts that `status` is fmi3Error with a logged message containing `needle`; returns it.
+    pub fn refused(&self, status: fmi3Status, needle: &str) -> String {
+        assert_eq!(status, ERROR, "{:?}", self.log.entries());
+        let message = self.log.last_error();
+        assert!(
+            message.contains(needle),
+            "message lacks {needle:?}: {message}"
+        );
+        message
+    }
+
+    /// `steps` steps of [`H`] from step `from_step`: the bits of the Real outputs after each.
+    pub fn output_bits(&self, from_step: usize, steps: usize) -> Vec<u64> {
+        let mut bits = Vec::new();
+        for k in from_step..from_step + steps {
+            assert_eq!(self.do_step(k as f64 * H, H).status, OK);
+            bits.extend(self.f64s(&REAL_OUTPUTS).iter().map(|x| x.to_bits()));
+        }
+        bits
     }
 
     pub fn get_state(&self) -> fmi3FMUState {
