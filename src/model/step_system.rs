@@ -4,6 +4,7 @@
 use std::f64::consts::TAU;
 
 use nalgebra::{Matrix2, SMatrix};
+use wide::f64x2;
 
 use super::defect::{DefectEvents, MergedEvents};
 use super::dynamics::{BearingModel, ContactState, Orientation, Slip};
@@ -38,16 +39,24 @@ const SERIES_LIMIT: f64 = 0.25;
 /// < 3e-18): an angle increment within a step, far cheaper than libm's sincos.
 #[inline(always)]
 pub(super) fn small_angle_sin_cos(phi: f64) -> (f64, f64) {
+    let (sin, cos) = small_angles_sin_cos(f64x2::new([phi, 0.0]));
+    (sin.to_array()[0], cos.to_array()[0])
+}
+
+/// [`small_angle_sin_cos`] of two angles at once, one per lane (vector instructions): each
+/// lane's operations and rounding are those of one angle alone.
+#[inline(always)]
+fn small_angles_sin_cos(phi: f64x2) -> (f64x2, f64x2) {
     let p2 = phi * phi;
-    let mut sin = SIN_SERIES[4];
+    let mut sin = f64x2::splat(SIN_SERIES[4]);
     for k in (0..4).rev() {
-        sin = sin * p2 + SIN_SERIES[k];
+        sin = sin * p2 + f64x2::splat(SIN_SERIES[k]);
     }
-    let mut cos = COS_SERIES[5];
+    let mut cos = f64x2::splat(COS_SERIES[5]);
     for k in (0..5).rev() {
-        cos = cos * p2 + COS_SERIES[k];
+        cos = cos * p2 + f64x2::splat(COS_SERIES[k]);
     }
-    (phi + phi * p2 * sin, 1.0 + p2 * cos)
+    (phi + phi * p2 * sin, f64x2::ONE + p2 * cos)
 }
 
 /// The bearing over one communication step: inputs constant, angles linear in time from the
@@ -149,8 +158,8 @@ impl<'a> StepSystem<'a> {
             return self.model.orientation(shaft, cage);
         }
         let o = &self.start_orientation;
-        let (sc, cc) = small_angle_sin_cos(cage_step);
-        let (ss, cs) = small_angle_sin_cos(shaft_step);
+        let (sin, cos) = small_angles_sin_cos(f64x2::new([cage_step, shaft_step]));
+        let ([sc, ss], [cc, cs]) = (sin.to_array(), cos.to_array());
         let delta = match self.model.params().defect_location {
             DefectLocation::InnerRace => {
                 let mut delta = o.defect_delta + (shaft_step - cage_step);
