@@ -75,10 +75,34 @@ impl DefectGeometry {
     }
 }
 
+/// `x.rem_euclid(period)` for a period > 0, to the bit, without fmod's bit-by-bit loop (about
+/// 110 instructions for the angles of a long run). With n = ⌊x/period⌋, x − n·period is exact
+/// in one fused multiply-add: for |x| ≥ period it is a multiple of ulp(period) below period,
+/// so representable, and for |x| < period its one rounding is rem_euclid's own. A quotient
+/// rounded up across an integer is undone by adding one period (exact again). Zero results
+/// (rem_euclid keeps the sign of a negative multiple) and quotients past 2^50 take rem_euclid.
+#[inline]
+pub fn reduce_angle(x: f64, period: f64) -> f64 {
+    let quotient = (x / period).floor();
+    if quotient.abs() < LARGEST_FAST_QUOTIENT {
+        let r = (-quotient).mul_add(period, x);
+        if r > 0.0 {
+            return r;
+        }
+        if r < 0.0 {
+            return r + period;
+        }
+    }
+    x.rem_euclid(period)
+}
+
+/// Beyond this quotient [`reduce_angle`] leaves the reduction to `rem_euclid`.
+const LARGEST_FAST_QUOTIENT: f64 = (1u64 << 50) as f64;
+
 /// (θ_f − θ_i) mod 2π in [0, 2π): wrap-safe, unlike mod(θ_f, 2π) − mod(θ_i, 2π).
 #[inline]
 pub fn angle_behind_leading_edge(defect_angle: f64, ball_angle: f64) -> f64 {
-    let d = (defect_angle - ball_angle).rem_euclid(TAU);
+    let d = reduce_angle(defect_angle - ball_angle, TAU);
     // rem_euclid can round up to exactly 2π for tiny negative inputs.
     if d >= TAU {
         0.0
@@ -125,7 +149,7 @@ impl DefectEvents {
     ) -> Self {
         // Only ψ modulo the pitch matters. Reduced, the lattice indices stay small, so stepping
         // one index always moves ψ (at |ψ0|/pitch > 2^53 `k + 1 == k` and `next` never ended).
-        let psi0 = psi0.rem_euclid(pitch);
+        let psi0 = reduce_angle(psi0, pitch);
         let direction = if rate > 0.0 {
             1.0
         } else if rate < 0.0 {
@@ -376,6 +400,46 @@ mod tests {
         assert!((g.excitation(g.angle / 2.0) - g.max_depth).abs() < 1e-18);
         assert!(g.excitation(g.angle * 1.0001) == 0.0);
         assert!(g.excitation(g.angle * 0.25) > 0.0);
+    }
+
+    #[test]
+    fn reduce_angle_is_rem_euclid_to_the_bit() {
+        let periods = [TAU, TAU / 9.0, PI, TAU / 64.0, 0.7];
+        let mut state = 0x9e37_79b9_7f4a_7c15_u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let mut checked = 0;
+        for period in periods {
+            let mut values = vec![0.0, -0.0, period, -period, 3.0 * period, -5.0 * period];
+            values.extend([1e-300, -1e-300, -1e-17, 1e17, -3e20, f64::MAX, f64::NAN]);
+            values.extend([
+                f64::INFINITY,
+                period * (1.0 - f64::EPSILON),
+                -f64::MIN_POSITIVE,
+            ]);
+            for _ in 0..20_000 {
+                // Magnitudes from 1e-20 to 1e12 rad, both signs, and the lattice's neighbours.
+                let bits = next();
+                let magnitude = 10f64.powf((bits % 3_200) as f64 / 100.0 - 20.0);
+                let sign = if bits & (1 << 40) == 0 { 1.0 } else { -1.0 };
+                let x = sign * magnitude * (1.0 + (bits >> 12) as f64 / 2f64.powi(52));
+                let lattice = (x / period).round() * period;
+                values.extend([x, lattice, f64::from_bits(lattice.to_bits() + 1)]);
+            }
+            for x in values {
+                let (fast, exact) = (reduce_angle(x, period), x.rem_euclid(period));
+                assert!(
+                    fast.to_bits() == exact.to_bits() || (fast.is_nan() && exact.is_nan()),
+                    "{x:e} mod {period}: {fast:e} against rem_euclid's {exact:e}"
+                );
+                checked += 1;
+            }
+        }
+        assert!(checked > 300_000);
     }
 
     #[test]

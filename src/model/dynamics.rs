@@ -7,7 +7,7 @@ use std::f64::consts::TAU;
 use nalgebra::Matrix2;
 use wide::f64x2;
 
-use super::defect::DefectGeometry;
+use super::defect::{reduce_angle, DefectGeometry};
 use super::kinematics::diameter_ratio;
 use super::params::DefectLocation;
 use super::params::BALL_COUNT_RANGE;
@@ -217,9 +217,9 @@ impl BearingModel {
         let (ball_sin, ball_cos) = (self.params.ball_start_angle + cage_angle).sin_cos();
         let (shaft_sin, shaft_cos) = shaft_angle.sin_cos();
         let defect_delta = match self.params.defect_location {
-            DefectLocation::InnerRace => self
-                .defect_to_ball_angle(shaft_angle, cage_angle)
-                .rem_euclid(TAU),
+            DefectLocation::InnerRace => {
+                reduce_angle(self.defect_to_ball_angle(shaft_angle, cage_angle), TAU)
+            }
             _ => wrap(
                 self.defect_phase(shaft_angle, cage_angle),
                 self.defect_period(),

@@ -6,7 +6,7 @@ use std::f64::consts::TAU;
 use nalgebra::{Matrix2, SMatrix};
 use wide::f64x2;
 
-use super::defect::{DefectEvents, MergedEvents};
+use super::defect::{reduce_angle, DefectEvents, MergedEvents};
 use super::dynamics::{BearingModel, ContactState, Orientation, Slip};
 use super::params::DefectLocation;
 use super::slip::{wrap, SlipSegment, HALF_TURN};
@@ -307,7 +307,8 @@ impl<'a> StepSystem<'a> {
             return false;
         }
         let spacing = self.defect_spacing();
-        defect.angle >= spacing || self.orientation(t).defect_delta % spacing <= defect.angle
+        defect.angle >= spacing
+            || reduce_angle(self.orientation(t).defect_delta, spacing) <= defect.angle
     }
 
     /// Time from a defect exit to the next entry \[s\] (infinite when healthy or at rest).
