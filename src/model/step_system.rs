@@ -3,7 +3,7 @@
 
 use std::f64::consts::TAU;
 
-use nalgebra::{Matrix2, SMatrix};
+use nalgebra::Matrix2;
 use wide::f64x2;
 
 use super::defect::{reduce_angle, DefectEvents, MergedEvents};
@@ -11,7 +11,7 @@ use super::dynamics::{BearingModel, ContactState, Orientation, Slip};
 use super::params::DefectLocation;
 use super::slip::{wrap, SlipSegment, HALF_TURN};
 use super::Inputs;
-use crate::solver::SecondOrderSystem;
+use crate::solver::{Jacobian, SecondOrderSystem};
 
 /// Taylor coefficients (−1)^k/(2k+1)! of sin, k = 1..=5.
 const SIN_SERIES: [f64; 5] = [
@@ -200,37 +200,18 @@ impl<'a> StepSystem<'a> {
         )
     }
 
-    /// The defect entry/exit instants in (start_time, t_end), every ball at its cage position.
+    /// The defect entry/exit instants in (start_time, t_end), every ball at its cage position:
+    /// the lattice of the defect phase, one ball every [`Self::defect_spacing`].
     pub fn defect_events(&self, t_end: f64) -> DefectEvents {
         let m = self.model;
-        let phase = m.defect_phase(self.start_shaft_angle, self.start_cage_angle);
-        let rate = m.defect_phase_rate(self.inputs.shaft_speed);
-        match m.params().defect_location {
-            DefectLocation::InnerRace => DefectEvents::new(
-                self.start_time,
-                t_end,
-                m.defect_to_ball_angle(self.start_shaft_angle, self.start_cage_angle),
-                self.inputs.shaft_speed - self.cage_speed,
-                m.params().ball_count,
-                m.defect().angle,
-            ),
-            DefectLocation::OuterRace => DefectEvents::new(
-                self.start_time,
-                t_end,
-                phase,
-                rate,
-                m.params().ball_count,
-                m.defect().angle,
-            ),
-            DefectLocation::Ball => DefectEvents::with_pitch(
-                self.start_time,
-                t_end,
-                phase,
-                rate,
-                HALF_TURN,
-                m.defect().angle,
-            ),
-        }
+        DefectEvents::with_pitch(
+            self.start_time,
+            t_end,
+            m.defect_phase(self.start_shaft_angle, self.start_cage_angle),
+            m.defect_phase_rate(self.inputs.shaft_speed),
+            self.defect_spacing(),
+            m.defect().angle,
+        )
     }
 
     /// The defect entry/exit instants in (start_time, t_end) of balls slipping as `segment`
@@ -379,12 +360,7 @@ impl SecondOrderSystem<2> for StepSystem<'_> {
         self.acceleration_from(self.applied_force(&o), contact, v)
     }
 
-    fn acceleration_jacobian(
-        &self,
-        t: f64,
-        q: &[f64; 2],
-        _v: &[f64; 2],
-    ) -> (SMatrix<f64, 2, 2>, SMatrix<f64, 2, 2>) {
+    fn acceleration_jacobian(&self, t: f64, q: &[f64; 2], _v: &[f64; 2]) -> Jacobian<2> {
         let (_, kt) =
             self.model
                 .contact_force_and_tangent(&self.orientation(t), self.slip_at(t), q[0], q[1]);
