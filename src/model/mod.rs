@@ -6,6 +6,7 @@ pub mod defect;
 pub mod dynamics;
 pub mod equilibrium;
 pub mod housing;
+mod integer_enum;
 mod integration;
 pub mod kinematics;
 pub mod params;

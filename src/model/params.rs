@@ -1,36 +1,23 @@
 //! Bearing geometry, material and defect parameters, the continuous inputs, and their validation
 //! (MODEL.md section 1). All quantities SI, angles in radians.
 
+use std::ops::RangeInclusive;
+
 use serde::{Deserialize, Serialize};
 
+use super::integer_enum::integer_enum;
 use super::ModelError;
 
-/// Where the local defect sits (MODEL.md 13.1; FMI Integer `defect_location`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum DefectLocation {
-    /// On the inner raceway, turning with the shaft (sections 4–5). The default.
-    #[default]
-    InnerRace = 0,
-    /// On the outer raceway, fixed in space at `outer_defect_angle`.
-    OuterRace = 1,
-    /// On ball 1, meeting both raceways as the ball spins.
-    Ball = 2,
-}
-
-impl DefectLocation {
-    /// From the FMI `defect_location` integer (0 inner race, 1 outer race, 2 ball).
-    pub fn from_index(i: i32) -> Option<DefectLocation> {
-        match i {
-            0 => Some(DefectLocation::InnerRace),
-            1 => Some(DefectLocation::OuterRace),
-            2 => Some(DefectLocation::Ball),
-            _ => None,
-        }
-    }
-
-    /// The FMI `defect_location` integer.
-    pub fn index(self) -> i32 {
-        self as i32
+integer_enum! {
+    /// Where the local defect sits (MODEL.md 13.1; FMI Integer `defect_location`).
+    pub enum DefectLocation {
+        /// On the inner raceway, turning with the shaft (sections 4–5). The default.
+        #[default]
+        InnerRace = 0,
+        /// On the outer raceway, fixed in space at `outer_defect_angle`.
+        OuterRace = 1,
+        /// On ball 1, meeting both raceways as the ball spins.
+        Ball = 2,
     }
 }
 
@@ -88,21 +75,19 @@ impl HousingParams {
         positive("housing_stiffness", self.stiffness)?;
         non_negative("housing_damping", self.damping)?;
         positive("sensor_frequency", self.sensor_frequency)?;
-        if self.sensor_frequency > MAX_SENSOR_FREQUENCY {
-            return Err(ModelError::OutOfRange {
-                field: "sensor_frequency",
-                value: self.sensor_frequency,
-                limit: format!("must be <= {MAX_SENSOR_FREQUENCY} Hz"),
-            });
-        }
+        at_most(
+            "sensor_frequency",
+            self.sensor_frequency,
+            MAX_SENSOR_FREQUENCY,
+            " Hz",
+        )?;
         non_negative("sensor_damping_ratio", self.sensor_damping_ratio)?;
-        if self.sensor_damping_ratio > MAX_SENSOR_DAMPING_RATIO {
-            return Err(ModelError::OutOfRange {
-                field: "sensor_damping_ratio",
-                value: self.sensor_damping_ratio,
-                limit: format!("must be <= {MAX_SENSOR_DAMPING_RATIO}"),
-            });
-        }
+        at_most(
+            "sensor_damping_ratio",
+            self.sensor_damping_ratio,
+            MAX_SENSOR_DAMPING_RATIO,
+            "",
+        )?;
         finite("sensor_direction", self.sensor_direction)?;
         Ok(())
     }
@@ -199,7 +184,11 @@ impl Default for BearingParams {
 /// Smallest and largest ball count accepted.
 pub const BALL_COUNT_RANGE: (u32, u32) = (3, 64);
 
-fn finite(field: &'static str, value: f64) -> Result<f64, ModelError> {
+// The value checks of the model's parameters and settings: each error names the field, the value
+// given and the limit it broke.
+
+/// `value` if it is finite.
+pub(super) fn finite(field: &'static str, value: f64) -> Result<f64, ModelError> {
     if value.is_finite() {
         Ok(value)
     } else {
@@ -207,28 +196,57 @@ fn finite(field: &'static str, value: f64) -> Result<f64, ModelError> {
     }
 }
 
-fn positive(field: &'static str, value: f64) -> Result<(), ModelError> {
-    if finite(field, value)? > 0.0 {
+/// Checks `value` against a limit: finite, then `accepted`, else `limit` is the error's text.
+fn check(
+    field: &'static str,
+    value: f64,
+    accepted: impl FnOnce(f64) -> bool,
+    limit: impl FnOnce() -> String,
+) -> Result<(), ModelError> {
+    if accepted(finite(field, value)?) {
         Ok(())
     } else {
         Err(ModelError::OutOfRange {
             field,
             value,
-            limit: "must be > 0".into(),
+            limit: limit(),
         })
     }
 }
 
-fn non_negative(field: &'static str, value: f64) -> Result<(), ModelError> {
-    if finite(field, value)? >= 0.0 {
-        Ok(())
-    } else {
-        Err(ModelError::OutOfRange {
-            field,
-            value,
-            limit: "must be >= 0".into(),
-        })
-    }
+/// `value` finite and > 0.
+pub(super) fn positive(field: &'static str, value: f64) -> Result<(), ModelError> {
+    check(field, value, |v| v > 0.0, || "must be > 0".into())
+}
+
+/// `value` finite and >= 0.
+pub(super) fn non_negative(field: &'static str, value: f64) -> Result<(), ModelError> {
+    check(field, value, |v| v >= 0.0, || "must be >= 0".into())
+}
+
+/// `value` finite and <= `max`; `unit` follows the limit in the error (with its space).
+pub(super) fn at_most(
+    field: &'static str,
+    value: f64,
+    max: f64,
+    unit: &str,
+) -> Result<(), ModelError> {
+    check(
+        field,
+        value,
+        |v| v <= max,
+        || format!("must be <= {max}{unit}"),
+    )
+}
+
+/// `value` finite and in `range`; `limit` is how the error states the range.
+pub(super) fn in_range(
+    field: &'static str,
+    value: f64,
+    range: RangeInclusive<f64>,
+    limit: &str,
+) -> Result<(), ModelError> {
+    check(field, value, |v| range.contains(&v), || limit.into())
 }
 
 impl BearingParams {
@@ -244,45 +262,33 @@ impl BearingParams {
         }
         positive("ball_diameter", self.ball_diameter)?;
         positive("pitch_diameter", self.pitch_diameter)?;
-        if self.ball_diameter >= self.pitch_diameter {
-            return Err(ModelError::OutOfRange {
-                field: "ball_diameter",
-                value: self.ball_diameter,
-                limit: format!("must be < pitch_diameter = {}", self.pitch_diameter),
-            });
-        }
+        check(
+            "ball_diameter",
+            self.ball_diameter,
+            |d| d < self.pitch_diameter,
+            || format!("must be < pitch_diameter = {}", self.pitch_diameter),
+        )?;
         positive("bore_diameter", self.bore_diameter)?;
         let raceway = self.pitch_diameter - self.ball_diameter;
-        if self.bore_diameter >= raceway {
-            return Err(ModelError::OutOfRange {
-                field: "bore_diameter",
-                value: self.bore_diameter,
-                limit: format!(
-                    "must be < pitch_diameter - ball_diameter = {raceway} (the inner raceway)"
-                ),
-            });
-        }
-        finite("contact_angle", self.contact_angle)?;
-        if !(0.0..std::f64::consts::FRAC_PI_2).contains(&self.contact_angle) {
-            return Err(ModelError::OutOfRange {
-                field: "contact_angle",
-                value: self.contact_angle,
-                limit: "must be in [0, pi/2)".into(),
-            });
-        }
+        check(
+            "bore_diameter",
+            self.bore_diameter,
+            |d| d < raceway,
+            || format!("must be < pitch_diameter - ball_diameter = {raceway} (the inner raceway)"),
+        )?;
+        check(
+            "contact_angle",
+            self.contact_angle,
+            |a| (0.0..std::f64::consts::FRAC_PI_2).contains(&a),
+            || "must be in [0, pi/2)".into(),
+        )?;
         non_negative("radial_clearance", self.radial_clearance)?;
         for (field, f) in [
             ("groove_conformity_inner", self.groove_conformity_inner),
             ("groove_conformity_outer", self.groove_conformity_outer),
         ] {
             // f <= 0.5 means a groove tighter than the ball: no Hertz contact ellipse.
-            if finite(field, f)? <= 0.5 {
-                return Err(ModelError::OutOfRange {
-                    field,
-                    value: f,
-                    limit: "must be > 0.5".into(),
-                });
-            }
+            check(field, f, |f| f > 0.5, || "must be > 0.5".into())?;
         }
         non_negative(
             "contact_stiffness_override",
@@ -298,13 +304,7 @@ impl BearingParams {
         finite("ball_defect_start_angle", self.ball_defect_start_angle)?;
         self.housing.validate()?;
         non_negative("slip", self.slip)?;
-        if self.slip > MAX_SLIP {
-            return Err(ModelError::OutOfRange {
-                field: "slip",
-                value: self.slip,
-                limit: format!("must be <= {MAX_SLIP} (of the ball spacing)"),
-            });
-        }
+        at_most("slip", self.slip, MAX_SLIP, " (of the ball spacing)")?;
         non_negative("sensor_noise", self.sensor_noise)?;
         Ok(())
     }
@@ -340,18 +340,19 @@ impl Default for Inputs {
 impl Inputs {
     /// Checks finiteness and 0 <= W < d for the given bearing.
     pub fn validate(&self, params: &BearingParams) -> Result<(), ModelError> {
-        finite("load_x", self.load_x)?;
-        finite("load_y", self.load_y)?;
-        finite("shaft_speed", self.shaft_speed)?;
-        finite("defect_width", self.defect_width)?;
-        if !(self.defect_width >= 0.0 && self.defect_width < params.ball_diameter) {
-            return Err(ModelError::OutOfRange {
-                field: "defect_width",
-                value: self.defect_width,
-                limit: format!("must be in [0, ball_diameter = {})", params.ball_diameter),
-            });
+        for (field, value) in [
+            ("load_x", self.load_x),
+            ("load_y", self.load_y),
+            ("shaft_speed", self.shaft_speed),
+        ] {
+            finite(field, value)?;
         }
-        Ok(())
+        check(
+            "defect_width",
+            self.defect_width,
+            |w| (0.0..params.ball_diameter).contains(&w),
+            || format!("must be in [0, ball_diameter = {})", params.ball_diameter),
+        )
     }
 }
 
@@ -378,75 +379,70 @@ mod tests {
         assert!((CWRU_SHAFT_SPEED - 188.1814).abs() < 1e-4);
     }
 
+    /// A change to a parameter set.
+    type Change = fn(&mut BearingParams);
+
     #[test]
-    fn rejects_non_physical_sets_naming_the_field() {
-        let cases: Vec<(BearingParams, &str)> = vec![
-            (
-                BearingParams {
-                    ball_diameter: 40e-3,
-                    ..Default::default()
-                },
-                "ball_diameter",
-            ),
-            (
-                BearingParams {
-                    inner_ring_mass: 0.0,
-                    ..Default::default()
-                },
-                "inner_ring_mass",
-            ),
-            (
-                BearingParams {
-                    radial_clearance: -1e-6,
-                    ..Default::default()
-                },
-                "radial_clearance",
-            ),
-            (
-                BearingParams {
-                    damping: -1.0,
-                    ..Default::default()
-                },
-                "damping",
-            ),
-            (
-                BearingParams {
-                    ball_count: 2,
-                    ..Default::default()
-                },
-                "ball_count",
-            ),
-            (
-                BearingParams {
-                    ball_count: 65,
-                    ..Default::default()
-                },
-                "ball_count",
-            ),
-            (
-                BearingParams {
-                    pitch_diameter: f64::NAN,
-                    ..Default::default()
-                },
-                "pitch_diameter",
-            ),
-            (
-                BearingParams {
-                    contact_stiffness_override: -5.0,
-                    ..Default::default()
-                },
-                "contact_stiffness_override",
-            ),
+    fn rejects_non_physical_sets_naming_the_field_and_the_limit() {
+        // (field, text of its limit, the change to the defaults that breaks it)
+        let cases: [(&str, &str, Change); 22] = [
+            ("ball_diameter", "< pitch_diameter", |p| {
+                p.ball_diameter = 40e-3
+            }),
+            ("inner_ring_mass", "> 0", |p| p.inner_ring_mass = 0.0),
+            ("radial_clearance", ">= 0", |p| p.radial_clearance = -1e-6),
+            ("damping", ">= 0", |p| p.damping = -1.0),
+            ("ball_count", "3..=64", |p| p.ball_count = 2),
+            ("ball_count", "3..=64", |p| p.ball_count = 65),
+            ("pitch_diameter", "finite", |p| p.pitch_diameter = f64::NAN),
+            ("contact_stiffness_override", ">= 0", |p| {
+                p.contact_stiffness_override = -5.0
+            }),
+            ("housing_mass", "> 0", |p| p.housing.mass = 0.0),
+            ("housing_stiffness", "> 0", |p| p.housing.stiffness = -1.0),
+            ("housing_damping", ">= 0", |p| p.housing.damping = -1.0),
+            ("sensor_frequency", "> 0", |p| {
+                p.housing.sensor_frequency = 0.0
+            }),
+            ("sensor_frequency", "1000000", |p| {
+                p.housing.sensor_frequency = 2e6
+            }),
+            ("sensor_damping_ratio", ">= 0", |p| {
+                p.housing.sensor_damping_ratio = -0.1
+            }),
+            ("sensor_damping_ratio", "<= 10", |p| {
+                p.housing.sensor_damping_ratio = 11.0
+            }),
+            ("sensor_direction", "finite", |p| {
+                p.housing.sensor_direction = f64::NAN
+            }),
+            ("outer_defect_angle", "finite", |p| {
+                p.outer_defect_angle = f64::INFINITY
+            }),
+            ("ball_defect_start_angle", "finite", |p| {
+                p.ball_defect_start_angle = f64::NAN
+            }),
+            ("slip", ">= 0", |p| p.slip = -0.01),
+            ("slip", "<= 0.5", |p| p.slip = 0.6),
+            ("sensor_noise", ">= 0", |p| p.sensor_noise = -1.0),
+            // A disabled housing is still validated: its values are parameters like any other.
+            ("housing_mass", "> 0", |p| {
+                p.housing.enabled = false;
+                p.housing.mass = -1.0
+            }),
         ];
-        for (p, field) in cases {
-            let err = p.validate().unwrap_err();
+        for (field, limit, change) in cases {
+            let mut params = BearingParams::default();
+            change(&mut params);
+            let err = params.validate().unwrap_err();
             assert_eq!(err.field(), field, "{err}");
-            assert!(err.to_string().contains(field), "{err}");
+            let text = err.to_string();
+            assert!(text.contains(field) && text.contains(limit), "{text}");
         }
     }
 
     #[test]
-    fn realism_defaults_leave_the_paper_model_and_bad_values_name_field_and_limit() {
+    fn realism_defaults_leave_the_paper_model() {
         let p = BearingParams::default();
         assert_eq!(p.defect_location, DefectLocation::InnerRace);
         assert!(!p.housing.enabled);
@@ -456,115 +452,13 @@ mod tests {
         }
         assert!(DefectLocation::from_index(3).is_none());
         assert!(DefectLocation::from_index(-1).is_none());
-        let housing = |h: HousingParams| BearingParams { housing: h, ..p };
-        let h0 = HousingParams::default();
-        let cases: Vec<(BearingParams, &str, &str)> = vec![
-            (
-                housing(HousingParams { mass: 0.0, ..h0 }),
-                "housing_mass",
-                "> 0",
-            ),
-            (
-                housing(HousingParams {
-                    stiffness: -1.0,
-                    ..h0
-                }),
-                "housing_stiffness",
-                "> 0",
-            ),
-            (
-                housing(HousingParams {
-                    damping: -1.0,
-                    ..h0
-                }),
-                "housing_damping",
-                ">= 0",
-            ),
-            (
-                housing(HousingParams {
-                    sensor_frequency: 0.0,
-                    ..h0
-                }),
-                "sensor_frequency",
-                "> 0",
-            ),
-            (
-                housing(HousingParams {
-                    sensor_frequency: 2e6,
-                    ..h0
-                }),
-                "sensor_frequency",
-                "1000000",
-            ),
-            (
-                housing(HousingParams {
-                    sensor_damping_ratio: -0.1,
-                    ..h0
-                }),
-                "sensor_damping_ratio",
-                ">= 0",
-            ),
-            (
-                housing(HousingParams {
-                    sensor_damping_ratio: 11.0,
-                    ..h0
-                }),
-                "sensor_damping_ratio",
-                "<= 10",
-            ),
-            (
-                housing(HousingParams {
-                    sensor_direction: f64::NAN,
-                    ..h0
-                }),
-                "sensor_direction",
-                "finite",
-            ),
-            (
-                BearingParams {
-                    outer_defect_angle: f64::INFINITY,
-                    ..p
-                },
-                "outer_defect_angle",
-                "finite",
-            ),
-            (
-                BearingParams {
-                    ball_defect_start_angle: f64::NAN,
-                    ..p
-                },
-                "ball_defect_start_angle",
-                "finite",
-            ),
-            (BearingParams { slip: -0.01, ..p }, "slip", ">= 0"),
-            (BearingParams { slip: 0.6, ..p }, "slip", "<= 0.5"),
-            (
-                BearingParams {
-                    sensor_noise: -1.0,
-                    ..p
-                },
-                "sensor_noise",
-                ">= 0",
-            ),
-        ];
-        for (params, field, limit) in cases {
-            let err = params.validate().unwrap_err();
-            assert_eq!(err.field(), field, "{err}");
-            let text = err.to_string();
-            assert!(text.contains(field) && text.contains(limit), "{text}");
+        BearingParams {
+            housing: HousingParams {
+                enabled: true,
+                ..HousingParams::default()
+            },
+            ..p
         }
-        // A disabled housing is still validated: its values are parameters like any other.
-        assert!(housing(HousingParams {
-            enabled: false,
-            mass: -1.0,
-            ..h0
-        })
-        .validate()
-        .is_err());
-        housing(HousingParams {
-            enabled: true,
-            ..h0
-        })
         .validate()
         .unwrap();
     }

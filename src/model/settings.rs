@@ -3,32 +3,19 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::integer_enum::integer_enum;
+use super::params::in_range;
 use super::ModelError;
 use crate::solver::adaptive::AdaptiveSettings;
 
-/// Which integrator advances the simulation.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum SolverKind {
-    /// Error-controlled Dormand–Prince 5(4), landing on every defect entry/exit.
-    #[default]
-    Adaptive = 0,
-    /// The paper's Newmark-β (average acceleration) with a fixed step.
-    Newmark = 1,
-}
-
-impl SolverKind {
-    /// From the FMI `solver` integer (0 adaptive, 1 Newmark-β).
-    pub fn from_index(i: i32) -> Option<SolverKind> {
-        match i {
-            0 => Some(SolverKind::Adaptive),
-            1 => Some(SolverKind::Newmark),
-            _ => None,
-        }
-    }
-
-    /// The FMI `solver` integer.
-    pub fn index(self) -> i32 {
-        self as i32
+integer_enum! {
+    /// Which integrator advances the simulation (FMI Integer `solver`).
+    pub enum SolverKind {
+        /// Error-controlled Dormand–Prince 5(4), landing on every defect entry/exit.
+        #[default]
+        Adaptive = 0,
+        /// The paper's Newmark-β (average acceleration) with a fixed step.
+        Newmark = 1,
     }
 }
 
@@ -93,32 +80,18 @@ pub const VELOCITY_SCALE: f64 = 1e-3;
 impl SimulationSettings {
     /// Checks the settings; the error names the field and value.
     pub fn validate(&self) -> Result<(), ModelError> {
-        if !self.tolerance.is_finite() {
-            return Err(ModelError::NotFinite {
-                field: "tolerance",
-                value: self.tolerance,
-            });
-        }
-        if !(self.tolerance >= 1e-14 && self.tolerance <= 1e-1) {
-            return Err(ModelError::OutOfRange {
-                field: "tolerance",
-                value: self.tolerance,
-                limit: "must be in [1e-14, 0.1]".into(),
-            });
-        }
-        if !self.newmark_step.is_finite() {
-            return Err(ModelError::NotFinite {
-                field: "newmark_step",
-                value: self.newmark_step,
-            });
-        }
-        if !(self.newmark_step >= 1e-9 && self.newmark_step <= 1e-2) {
-            return Err(ModelError::OutOfRange {
-                field: "newmark_step",
-                value: self.newmark_step,
-                limit: "must be in [1e-9, 1e-2] s".into(),
-            });
-        }
+        in_range(
+            "tolerance",
+            self.tolerance,
+            1e-14..=1e-1,
+            "must be in [1e-14, 0.1]",
+        )?;
+        in_range(
+            "newmark_step",
+            self.newmark_step,
+            1e-9..=1e-2,
+            "must be in [1e-9, 1e-2] s",
+        )?;
         if self.max_steps_per_advance == 0 {
             return Err(ModelError::OutOfRange {
                 field: "max_steps_per_advance",

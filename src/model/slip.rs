@@ -307,6 +307,15 @@ pub const HALF_TURN: f64 = PI;
 mod tests {
     use super::*;
 
+    /// The default bearing with slip (fraction of the ball spacing) drawn from `seed`.
+    fn slipping(slip: f64, seed: u64) -> BearingParams {
+        BearingParams {
+            slip,
+            seed,
+            ..Default::default()
+        }
+    }
+
     #[test]
     fn normal_draws_have_unit_variance_and_depend_on_every_index() {
         let n = 200_000u64;
@@ -335,11 +344,7 @@ mod tests {
 
     #[test]
     fn deviation_is_continuous_across_knots_with_the_specified_rms() {
-        let params = BearingParams {
-            slip: 0.02,
-            seed: 11,
-            ..Default::default()
-        };
+        let params = slipping(0.02, 11);
         let spacing = TAU / 9.0;
         // Continuity: the end of one interval is the start of the next.
         for knot in -3..3 {
@@ -367,11 +372,7 @@ mod tests {
 
     #[test]
     fn segment_rate_and_direction_follow_the_interpolation() {
-        let params = BearingParams {
-            slip: 0.05,
-            seed: 3,
-            ..Default::default()
-        };
+        let params = slipping(0.05, 3);
         let speed = 80.0;
         let seg = SlipSegment::new(&params, 2.0, 10.0, speed);
         assert_eq!(seg.knot, 1);

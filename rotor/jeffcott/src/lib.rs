@@ -104,50 +104,58 @@ impl RotorError {
     }
 }
 
-fn finite(field: &'static str, value: f64) -> Result<(), RotorError> {
-    if value.is_finite() {
-        Ok(())
-    } else {
-        Err(RotorError::NotFinite { field, value })
+/// What a value must be, besides finite.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Rule {
+    Finite,
+    Positive,
+    NonNegative,
+    /// In (0, 1).
+    Fraction,
+}
+
+impl Rule {
+    /// The limit a finite `value` breaks, if it breaks one.
+    fn broken_by(self, value: f64) -> Option<&'static str> {
+        match self {
+            Rule::Positive | Rule::Fraction if value <= 0.0 => Some("must be > 0"),
+            Rule::NonNegative if value < 0.0 => Some("must be >= 0"),
+            Rule::Fraction if value >= 1.0 => Some("must be < 1"),
+            _ => None,
+        }
     }
 }
 
-fn positive(field: &'static str, value: f64) -> Result<(), RotorError> {
-    finite(field, value)?;
-    if value > 0.0 {
-        Ok(())
-    } else {
-        Err(RotorError::OutOfRange {
-            field,
-            value,
-            limit: "must be > 0",
-        })
+/// Checks each (field, value, rule) in order; the error names the first value that fails.
+fn check(values: &[(&'static str, f64, Rule)]) -> Result<(), RotorError> {
+    for &(field, value, rule) in values {
+        if !value.is_finite() {
+            return Err(RotorError::NotFinite { field, value });
+        }
+        if let Some(limit) = rule.broken_by(value) {
+            return Err(RotorError::OutOfRange {
+                field,
+                value,
+                limit,
+            });
+        }
     }
-}
-
-fn non_negative(field: &'static str, value: f64) -> Result<(), RotorError> {
-    finite(field, value)?;
-    if value >= 0.0 {
-        Ok(())
-    } else {
-        Err(RotorError::OutOfRange {
-            field,
-            value,
-            limit: "must be >= 0",
-        })
-    }
+    Ok(())
 }
 
 impl RotorParams {
     /// Checks that every value is physical; the error names the field and the value.
     pub fn validate(&self) -> Result<(), RotorError> {
-        positive("disk_mass", self.disk_mass)?;
-        positive("shaft_stiffness", self.shaft_stiffness)?;
-        non_negative("shaft_damping", self.shaft_damping)?;
-        non_negative("unbalance_mass", self.unbalance_mass)?;
-        non_negative("unbalance_radius", self.unbalance_radius)?;
-        finite("static_load_x", self.static_load_x)?;
-        finite("static_load_y", self.static_load_y)
+        use Rule::{Finite, NonNegative, Positive};
+        check(&[
+            ("disk_mass", self.disk_mass, Positive),
+            ("shaft_stiffness", self.shaft_stiffness, Positive),
+            ("shaft_damping", self.shaft_damping, NonNegative),
+            ("unbalance_mass", self.unbalance_mass, NonNegative),
+            ("unbalance_radius", self.unbalance_radius, NonNegative),
+            ("static_load_x", self.static_load_x, Finite),
+            ("static_load_y", self.static_load_y, Finite),
+        ])
     }
 
     /// Natural frequency of the disk on the shaft with the journal held, √(k_s/m_d)/2π \[Hz\].
@@ -200,11 +208,14 @@ impl Default for RotorInputs {
 impl RotorInputs {
     /// Every input finite.
     pub fn validate(&self) -> Result<(), RotorError> {
-        finite("journal_x", self.journal.x)?;
-        finite("journal_y", self.journal.y)?;
-        finite("journal_vx", self.journal.vx)?;
-        finite("journal_vy", self.journal.vy)?;
-        finite("shaft_speed", self.shaft_speed)
+        let j = &self.journal;
+        check(&[
+            ("journal_x", j.x, Rule::Finite),
+            ("journal_y", j.y, Rule::Finite),
+            ("journal_vx", j.vx, Rule::Finite),
+            ("journal_vy", j.vy, Rule::Finite),
+            ("shaft_speed", self.shaft_speed, Rule::Finite),
+        ])
     }
 }
 
@@ -233,14 +244,7 @@ impl Default for RotorSettings {
 impl RotorSettings {
     /// Tolerance in (0, 1), step cap ≥ 1.
     pub fn validate(&self) -> Result<(), RotorError> {
-        positive("tolerance", self.tolerance)?;
-        if self.tolerance >= 1.0 {
-            return Err(RotorError::OutOfRange {
-                field: "tolerance",
-                value: self.tolerance,
-                limit: "must be < 1",
-            });
-        }
+        check(&[("tolerance", self.tolerance, Rule::Fraction)])?;
         if self.max_steps_per_advance == 0 {
             return Err(RotorError::OutOfRange {
                 field: "max_steps_per_advance",
@@ -371,7 +375,7 @@ impl JeffcottRotor {
         params.validate()?;
         inputs.validate()?;
         settings.validate()?;
-        finite("start_time", start_time)?;
+        check(&[("start_time", start_time, Rule::Finite)])?;
         let (dx, dy) = if settings.start_at_equilibrium {
             Self::static_deflection(&params)
         } else {
@@ -521,16 +525,14 @@ impl JeffcottRotor {
         s.params.validate()?;
         s.inputs.validate()?;
         s.settings.validate()?;
-        finite("time", s.time)?;
-        finite("shaft_angle", s.shaft_angle)?;
-        for (field, x) in [
-            ("disk_x", s.disk.q[0]),
-            ("disk_y", s.disk.q[1]),
-            ("disk_vx", s.disk.v[0]),
-            ("disk_vy", s.disk.v[1]),
-        ] {
-            finite(field, x)?;
-        }
+        check(&[
+            ("time", s.time, Rule::Finite),
+            ("shaft_angle", s.shaft_angle, Rule::Finite),
+            ("disk_x", s.disk.q[0], Rule::Finite),
+            ("disk_y", s.disk.q[1], Rule::Finite),
+            ("disk_vx", s.disk.v[0], Rule::Finite),
+            ("disk_vy", s.disk.v[1], Rule::Finite),
+        ])?;
         Ok(JeffcottRotor {
             params: s.params,
             inputs: s.inputs,
