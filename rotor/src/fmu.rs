@@ -47,12 +47,15 @@ pub struct RotorFmuSnapshot {
 /// The physics' refusal, typed for the glue.
 fn fault(e: RotorError) -> ModelFault {
     match e {
-        RotorError::NotFinite { field, value } => ModelFault::not_finite(field, value),
-        RotorError::OutOfRange {
+        RotorError::Value {
             field,
             value,
             limit,
-        } => ModelFault::out_of_range(field, value, limit),
+        } => ModelFault::Value {
+            field,
+            value,
+            limit: limit.map(String::from),
+        },
         e => ModelFault::Other(e.to_string()),
     }
 }

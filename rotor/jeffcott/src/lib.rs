@@ -76,15 +76,13 @@ impl Default for RotorParams {
 /// A parameter, input or setting that is not physical, or a failed integration.
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum RotorError {
-    /// NaN or infinite.
-    #[error("{field} = {value} is not a finite number")]
-    NotFinite { field: &'static str, value: f64 },
-    /// Outside the physical range.
-    #[error("{field} = {value} is out of range: {limit}")]
-    OutOfRange {
+    /// A value the rotor refuses: the field, the value given and the limit it broke; no limit:
+    /// the value is not a finite number (the glue's `ModelFault::Value`, field for field).
+    #[error("{field} = {value} {}", refusal(*limit))]
+    Value {
         field: &'static str,
         value: f64,
-        limit: &'static str,
+        limit: Option<&'static str>,
     },
     /// The integrator stopped short (the rotor stays at the last good point).
     #[error("rotor integration failed: {0}")]
@@ -92,6 +90,14 @@ pub enum RotorError {
     /// A time before the current one.
     #[error("cannot advance to t = {requested} s from t = {current} s")]
     InvalidTime { requested: f64, current: f64 },
+}
+
+/// How a refused value reads after "field = value".
+fn refusal(limit: Option<&str>) -> String {
+    limit.map_or_else(
+        || "is not a finite number".into(),
+        |limit| format!("is out of range: {limit}"),
+    )
 }
 
 impl RotorError {
@@ -130,13 +136,17 @@ impl Rule {
 fn check(values: &[(&'static str, f64, Rule)]) -> Result<(), RotorError> {
     for &(field, value, rule) in values {
         if !value.is_finite() {
-            return Err(RotorError::NotFinite { field, value });
-        }
-        if let Some(limit) = rule.broken_by(value) {
-            return Err(RotorError::OutOfRange {
+            return Err(RotorError::Value {
                 field,
                 value,
-                limit,
+                limit: None,
+            });
+        }
+        if let Some(limit) = rule.broken_by(value) {
+            return Err(RotorError::Value {
+                field,
+                value,
+                limit: Some(limit),
             });
         }
     }
@@ -246,10 +256,10 @@ impl RotorSettings {
     pub fn validate(&self) -> Result<(), RotorError> {
         check(&[("tolerance", self.tolerance, Rule::Fraction)])?;
         if self.max_steps_per_advance == 0 {
-            return Err(RotorError::OutOfRange {
+            return Err(RotorError::Value {
                 field: "max_steps_per_advance",
                 value: 0.0,
-                limit: "must be >= 1",
+                limit: Some("must be >= 1"),
             });
         }
         Ok(())
