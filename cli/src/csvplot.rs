@@ -138,17 +138,15 @@ pub fn plot_csv(csv: &Path, png: &Path) -> Result<(), CliError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scratch::scratch_file;
 
     #[test]
     fn reads_fmpy_style_quoted_headers() {
-        let dir = std::env::temp_dir().join(format!("bearing-csv-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let path = dir.join("r.csv");
-        std::fs::write(
-            &path,
+        let (scratch, path) = scratch_file(
+            "r.csv",
             "\"time\",\"x\",\"y\",\"ax\",\"loaded_balls\"\n0,1e-5,0,2.5,4\n8.3e-5,1.1e-5,-1e-7,-3,5\n",
-        )
-        .unwrap();
+        );
+        let dir = scratch.path();
         let table = read_table(&path).unwrap();
         assert_eq!(table.names, ["time", "x", "y", "ax", "loaded_balls"]);
         assert_eq!(table.column("ax").unwrap(), [2.5, -3.0]);
@@ -162,6 +160,5 @@ mod tests {
         std::fs::write(&path, "time,x\n0,abc\n").unwrap();
         let err = read_table(&path).unwrap_err();
         assert!(err.to_string().contains("line 2"), "{err}");
-        std::fs::remove_dir_all(&dir).ok();
     }
 }

@@ -12,6 +12,8 @@ mod options;
 mod plot;
 mod psd;
 mod run;
+#[cfg(test)]
+mod scratch;
 mod simulate;
 mod sweep;
 

@@ -178,6 +178,7 @@ pub fn read_cwru(path: &Path, channel: Channel) -> Result<CwruRecord, CliError> 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scratch::scratch_file;
 
     #[test]
     fn record_numbers_are_the_digits_after_x() {
@@ -189,17 +190,13 @@ mod tests {
 
     #[test]
     fn a_text_file_is_not_a_mat_file() {
-        let dir = std::env::temp_dir().join(format!("bearing-mat-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let path = dir.join("notes.mat");
-        std::fs::write(&path, "this is not a MAT-file").unwrap();
+        let (dir, path) = scratch_file("notes.mat", "this is not a MAT-file");
         let err = read_cwru(&path, Channel::DriveEnd).unwrap_err();
         let message = err.to_string();
         assert!(message.contains("notes.mat"), "{message}");
         assert!(message.contains("MAT-file"), "{message}");
         assert_eq!(err.exit_code(), 2);
-        let missing = read_cwru(&dir.join("absent.mat"), Channel::DriveEnd).unwrap_err();
+        let missing = read_cwru(&dir.path().join("absent.mat"), Channel::DriveEnd).unwrap_err();
         assert!(missing.to_string().contains("absent.mat"));
-        std::fs::remove_dir_all(&dir).ok();
     }
 }

@@ -337,6 +337,7 @@ impl BearingOptions {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scratch::scratch_file;
 
     #[test]
     fn no_options_give_the_model_md_defaults() {
@@ -369,14 +370,10 @@ mod tests {
 
     #[test]
     fn a_toml_file_is_read_and_the_command_line_wins() {
-        let dir = std::env::temp_dir().join(format!("bearing-opt-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let path = dir.join("p.toml");
-        std::fs::write(
-            &path,
+        let (_dir, path) = scratch_file(
+            "p.toml",
             "speed_rpm = 3000\nball_count = 12\nsolver = \"newmark\"\n",
-        )
-        .unwrap();
+        );
         let options = BearingOptions {
             params: Some(path.clone()),
             speed_rpm: Some(1200.0),
@@ -391,7 +388,6 @@ mod tests {
         assert!(err.to_string().contains("ball_cont"), "{err}");
         assert!(err.to_string().contains("p.toml"), "{err}");
         assert_eq!(err.exit_code(), 2);
-        std::fs::remove_dir_all(&dir).ok();
     }
 
     #[test]

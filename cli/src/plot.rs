@@ -516,9 +516,8 @@ mod tests {
 
     #[test]
     fn draws_a_png_with_text() {
-        let dir = std::env::temp_dir().join(format!("bearing-plot-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let path = dir.join("t.png");
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("t.png");
         let sine = Series {
             label: "sine".into(),
             points: (0..100)
@@ -547,12 +546,11 @@ mod tests {
             label: "speed (rpm)".into(),
             values: vec![500.0],
         };
-        let ordered = dir.join("ordered.png");
+        let ordered = dir.path().join("ordered.png");
         scale
             .draw_figure(&ordered, (600, 300), "figure", (1, 1), &[panel])
             .unwrap();
         assert_eq!(&std::fs::read(&ordered).unwrap()[1..4], b"PNG");
-        std::fs::remove_dir_all(&dir).ok();
     }
 
     /// Relative luminance (Rec. 709 weights of the sRGB values, no linearization): enough to

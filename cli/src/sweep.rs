@@ -504,39 +504,40 @@ mod tests {
 
     #[test]
     fn grids_match_model_md_section_10() {
-        let fig9 = Figure::Fig9.grid(1);
-        assert_eq!(fig9.len(), 21 * 16);
-        assert!(fig9.iter().all(|p| p.load_n == 300.0));
-        assert!(fig9
-            .iter()
-            .any(|p| p.width_mm == 2.0 && p.speed_rpm == 15_500.0));
-        assert!(fig9
-            .iter()
-            .any(|p| p.width_mm == 0.3 && p.speed_rpm == 1500.0));
-        let fig10 = Figure::Fig10.grid(1);
-        assert_eq!(fig10.len(), 31 * 11);
-        assert!(fig10
-            .iter()
-            .any(|p| p.width_mm == 1.4 && p.speed_rpm == 7500.0));
-        let fig11 = Figure::Fig11.grid(1);
-        assert_eq!(fig11.len(), 14 * 21);
-        assert!(fig11.iter().all(|p| p.speed_rpm == 8000.0));
-        assert!(fig11
-            .iter()
-            .any(|p| p.load_n == 1500.0 && p.width_mm == 0.7));
-        // thinning keeps both ends of every axis
-        let thin = Figure::Fig9.grid(5);
-        assert!(thin
-            .iter()
-            .any(|p| p.width_mm == 2.0 && p.speed_rpm == 15_500.0));
-        assert!(thin
-            .iter()
-            .any(|p| p.width_mm == 0.0 && p.speed_rpm == 500.0));
-        assert_eq!(
-            thin.len(),
-            4 * 5,
-            "speeds 500, 5500, 10500, 15500; widths 0, 0.5, ..., 2"
-        );
+        let point = |width_mm, speed_rpm, load_n| GridPoint {
+            width_mm,
+            speed_rpm,
+            load_n,
+        };
+        // (figure, thinning, number of points, some of its points)
+        let cases = [
+            (
+                Figure::Fig9,
+                1,
+                21 * 16,
+                vec![point(2.0, 15_500.0, 300.0), point(0.3, 1500.0, 300.0)],
+            ),
+            (Figure::Fig10, 1, 31 * 11, vec![point(1.4, 7500.0, 300.0)]),
+            (Figure::Fig11, 1, 14 * 21, vec![point(0.7, 8000.0, 1500.0)]),
+            // thinning keeps both ends of every axis: speeds 500, 5500, 10500, 15500; widths 0,
+            // 0.5, ..., 2
+            (
+                Figure::Fig9,
+                5,
+                4 * 5,
+                vec![point(2.0, 15_500.0, 300.0), point(0.0, 500.0, 300.0)],
+            ),
+        ];
+        for (figure, thin, count, points) in cases {
+            let grid = figure.grid(thin);
+            assert_eq!(grid.len(), count, "{figure:?} thinned to every {thin}th");
+            for p in points {
+                assert!(grid.contains(&p), "{figure:?}: {p:?}");
+            }
+        }
+        // Fig. 9 holds the load, Fig. 11 the speed
+        assert!(Figure::Fig9.grid(1).iter().all(|p| p.load_n == 300.0));
+        assert!(Figure::Fig11.grid(1).iter().all(|p| p.speed_rpm == 8000.0));
     }
 
     #[test]

@@ -31,17 +31,16 @@ fn xs(curve: &[(f64, Statistics)]) -> Vec<f64> {
     curve.iter().map(|p| p.0).collect()
 }
 
-fn ys(curve: &[(f64, Statistics)], stat: usize) -> Vec<f64> {
-    curve.iter().map(|p| p.1.values()[stat]).collect()
+/// The values of statistic `stat` along a curve; None for fewer than `min_points` points (too
+/// short for the test at hand).
+fn ys(curve: &[(f64, Statistics)], stat: usize, min_points: usize) -> Option<Vec<f64>> {
+    (curve.len() >= min_points).then(|| curve.iter().map(|p| p.1.values()[stat]).collect())
 }
 
 /// The values of statistic `stat` along a curve and their Spearman correlation with the curve's
 /// x; None for fewer than two points.
 fn trend(curve: &[(f64, Statistics)], stat: usize) -> Option<(f64, Vec<f64>)> {
-    if curve.len() < 2 {
-        return None;
-    }
-    let y = ys(curve, stat);
+    let y = ys(curve, stat, 2)?;
     Some((spearman(&xs(curve), &y), y))
 }
 
@@ -217,10 +216,7 @@ pub(super) fn conclusion_2(fig9: &[SweepRow]) -> Conclusion {
         &DIMENSIONLESS,
         &rpm_label,
         &|curve, s| {
-            let y = ys(curve, s);
-            if y.len() < 3 {
-                return None;
-            }
+            let y = ys(curve, s, 3)?;
             let (i_max, max) = arg_max(&y);
             let last = y[y.len() - 1];
             let ok = i_max > 0 && i_max + 1 < y.len() && max > y[0] && max >= 1.1 * last;
@@ -300,10 +296,7 @@ pub(super) fn conclusion_3(fig10: &[SweepRow]) -> Conclusion {
         &DIMENSIONLESS,
         &width_label,
         &|curve, s| {
-            if curve.len() < 2 {
-                return None;
-            }
-            let y = ys(curve, s);
+            let y = ys(curve, s, 2)?;
             let (lo, hi) = min_max(&y);
             let mean = y.iter().sum::<f64>() / y.len() as f64;
             let range = (hi - lo) / mean;
@@ -338,11 +331,8 @@ pub(super) fn conclusion_4(fig10: &[SweepRow]) -> Conclusion {
         &DIMENSIONLESS,
         &width_label,
         &|curve, s| {
-            if curve.len() < 3 {
-                return None;
-            }
+            let y = ys(curve, s, 3)?;
             let x = xs(curve);
-            let y = ys(curve, s);
             let (lo_x, hi_x) = (x[0], x[x.len() - 1]);
             let fifth = (hi_x - lo_x) / 5.0;
             let (i_max, max) = arg_max(&y);

@@ -326,24 +326,20 @@ mod tests {
     }
 
     #[test]
-    fn paper_like_data_agree_with_all_five() {
-        let conclusions = evaluate(&paper_like(false));
-        for c in &conclusions {
-            assert_eq!(c.verdict(), Verdict::Agrees, "{c:#?}");
+    fn paper_like_data_agree_with_all_five_and_opposite_data_disagree() {
+        for (opposite, verdict, said, not_said) in [
+            (false, Verdict::Agrees, "**agrees**", "**disagrees**"),
+            (true, Verdict::Disagrees, "**disagrees**", "**agrees**"),
+        ] {
+            let conclusions = evaluate(&paper_like(opposite));
+            for c in &conclusions {
+                assert_eq!(c.verdict(), verdict, "{c:#?}");
+            }
+            // each conclusion's verdict, in the summary and in its section
+            let md = render_markdown(&conclusions, "test");
+            assert_eq!(md.matches(said).count(), 10, "{md}");
+            assert!(!md.contains(not_said), "{md}");
         }
-        let md = render_markdown(&conclusions, "test");
-        assert_eq!(md.matches("**agrees**").count(), 10, "{md}");
-    }
-
-    #[test]
-    fn opposite_data_disagree_with_all_five() {
-        let conclusions = evaluate(&paper_like(true));
-        for c in &conclusions {
-            assert_eq!(c.verdict(), Verdict::Disagrees, "{c:#?}");
-        }
-        let md = render_markdown(&conclusions, "test");
-        assert!(md.contains("**disagrees**"));
-        assert!(!md.contains("**agrees**"));
     }
 
     #[test]
