@@ -2,8 +2,9 @@
 //! docs/PERFORMANCE.md's profile): `valgrind --tool=callgrind target/release/examples/profile_sim`
 //! after `cargo build --release --example profile_sim`.
 //!
-//! `profile_sim [hard] [dp5|dp853]`: case 1 (or 15,500 rpm with W = 2 mm) with the default method
-//! (or Dormand–Prince 5(4) / 8(5,3) landing on every point). Prints the solver's counters.
+//! `profile_sim [hard|healthy] [dp5|dp853]`: case 1 (or 15,500 rpm with W = 2 mm, or 15,500 rpm
+//! without a defect) with the default method (or Dormand–Prince 5(4) / 8(5,3) landing on every
+//! point). Prints the solver's counters.
 
 use bearing::model::cases::{run_sampled, CWRU_SAMPLE_RATE};
 use bearing::model::{
@@ -20,7 +21,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     } else {
         SimulationSettings::default().adaptive_method
     };
-    let inputs = if has("hard") {
+    let inputs = if has("healthy") {
+        Inputs {
+            shaft_speed: rpm_to_rad_per_s(15_500.0),
+            defect_width: 0.0,
+            ..Inputs::default()
+        }
+    } else if has("hard") {
         Inputs {
             shaft_speed: rpm_to_rad_per_s(15_500.0),
             defect_width: 2e-3,

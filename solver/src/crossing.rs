@@ -107,23 +107,34 @@ impl Default for Controller {
 #[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(bound = "")]
 pub struct CrossingMemory<const N: usize> {
-    /// Controller of the method for smooth pieces.
+    /// Controller memory for pieces of the smooth kind.
     pub smooth: Controller,
-    /// Controller of the method for rough pieces.
+    /// Controller memory for pieces of the rough kind: a piece of one kind starts from the last
+    /// step of the previous piece of its kind, which met the same dynamics.
     pub rough: Controller,
     /// The last accepted step, while the system it was computed for is in force.
     pub segment: Option<Segment<N>>,
 }
 
-/// Where steps must end: kinks of the right-hand side, and the farthest a step may reach.
-pub trait Landings {
-    /// The first landing point strictly after t, and whether the piece up to it is rough (to
-    /// be integrated with the low-order method).
-    fn next_after(&mut self, t: f64) -> (f64, bool);
+/// The piece of the solution up to the next landing point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Piece {
+    /// The landing point \[s\].
+    pub end: f64,
+    /// The piece is of the rough kind (each kind has its own controller memory).
+    pub rough: bool,
+    /// Integrate it with the low-order pair.
+    pub low_order: bool,
 }
 
-/// An error-controlled integrator whose steps cross output times: the pair `S` on smooth
-/// pieces, `R` on rough ones.
+/// Where steps must end: kinks of the right-hand side, and the farthest a step may reach.
+pub trait Landings {
+    /// The piece from t to the first landing point strictly after t.
+    fn next_after(&mut self, t: f64) -> Piece;
+}
+
+/// An error-controlled integrator whose steps cross output times: the pair `S` on the pieces
+/// [`Landings`] gives as high-order ones, `R` on the low-order ones.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(bound = "")]
 pub struct Crossing<const N: usize, S: Tableau, R: Tableau> {
@@ -195,8 +206,8 @@ impl<const N: usize, S: Tableau, R: Tableau> Crossing<N, S, R> {
             return Err(SolverError::NonFinite { time_reached: t });
         }
         let weights: [(f64, f64); N] = std::array::from_fn(|k| system.tolerance_weights(k));
-        let (mut landing_point, mut rough) = landings.next_after(t);
-        let mut h = self.controller(rough).next_step;
+        let mut piece = landings.next_after(t);
+        let mut h = self.controller(piece.rough).next_step;
         if h.is_nan() || h <= 0.0 {
             h = (t_end - t).max(1e-9);
         }
@@ -206,11 +217,16 @@ impl<const N: usize, S: Tableau, R: Tableau> Crossing<N, S, R> {
             last_rejected: false,
         };
         loop {
-            sizer.control = if rough { R::CONTROL } else { S::CONTROL };
+            let rough = piece.rough;
+            sizer.control = if piece.low_order {
+                R::CONTROL
+            } else {
+                S::CONTROL
+            };
             spend_step(step_budget, t)?;
             check_step_size(t, h)?;
             let proposal = h;
-            let (step, t_new, landing) = toward(t, h, landing_point);
+            let (step, t_new, landing) = toward(t, h, piece.end);
             h = step;
             let scale = ErrorScale {
                 settings: &self.settings,
@@ -232,7 +248,7 @@ impl<const N: usize, S: Tableau, R: Tableau> Crossing<N, S, R> {
                 k1: &k1,
                 scale: &scale,
             };
-            let trial = if rough {
+            let trial = if piece.low_order {
                 R::attempt(&mut f, &start)
             } else {
                 S::attempt(&mut f, &start)
@@ -274,11 +290,10 @@ impl<const N: usize, S: Tableau, R: Tableau> Crossing<N, S, R> {
                 return Ok(segment.interpolate(t_end));
             }
             if landing {
-                let was_rough = rough;
-                (landing_point, rough) = landings.next_after(t);
-                if rough != was_rough {
-                    // The other method continues with its own last step size.
-                    let next = self.controller(rough).next_step;
+                piece = landings.next_after(t);
+                if piece.rough != rough {
+                    // A piece of the other kind continues with its own last step size.
+                    let next = self.controller(piece.rough).next_step;
                     if next > 0.0 && next.is_finite() {
                         h = next.min(self.settings.max_step);
                     }
@@ -337,11 +352,16 @@ mod tests {
     }
 
     impl Landings for Lattice {
-        fn next_after(&mut self, t: f64) -> (f64, bool) {
+        fn next_after(&mut self, t: f64) -> Piece {
             let k = (t / self.period).floor() + 1.0;
-            let next = (k * self.period).min(self.horizon);
-            self.handed.push(next);
-            (next, (k as i64) % 2 == 0)
+            let end = (k * self.period).min(self.horizon);
+            self.handed.push(end);
+            let rough = (k as i64) % 2 == 0;
+            Piece {
+                end,
+                rough,
+                low_order: rough,
+            }
         }
     }
 

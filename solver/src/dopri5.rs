@@ -47,8 +47,10 @@ const E: [f64; 7] = [
 ];
 
 impl Tableau for Dopri5 {
-    // DOPRI5's PI controller: β = 0.04, factors in [0.2, 10].
-    const CONTROL: Control = Control::new(5, 0.04, 0.2, 10.0);
+    // I control (exponent 1/5, β = 0), factors in [0.2, 10]. DOPRI5's PI controller (β = 0.04)
+    // took 5 % more evaluations on the bearing at 15,500 rpm with W = 2 mm, where this pair
+    // integrates throughout, and 0.5 % more on case 1 (MODEL.md section 9).
+    const CONTROL: Control = Control::new(5, 0.0, 0.2, 10.0);
     const C: &'static [f64] = &C;
     const A: &'static [&'static [f64]] = &[&A2, &A3, &A4, &A5, &A6];
     const B: &'static [f64] = &B;

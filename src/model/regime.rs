@@ -12,7 +12,7 @@ use super::defect::MergedEvents;
 use super::dynamics::{BearingModel, StepSystem};
 use super::settings::{SimulationSettings, DISPLACEMENT_SCALE, VELOCITY_SCALE};
 use crate::solver::adaptive::{Dop853, Dopri5};
-use crate::solver::crossing::{Controller, Crossing, Landings};
+use crate::solver::crossing::{Controller, Crossing, Landings, Piece};
 use crate::solver::{MotionState, SecondOrderSystem, SolverError, SolverStats};
 
 /// How far a step may reach past the requested communication point, in communication steps.
@@ -206,7 +206,10 @@ impl<const N: usize> RegimeSolver<N> {
 }
 
 /// Where a per-regime step must end: every defect entry and exit, and the horizon; a piece is
-/// rough while a ball is inside the defect.
+/// rough while a ball is inside the defect, and integrated with the low-order pair then or when
+/// the passes are too close for the high-order one. With Dormand–Prince 5(4) throughout, the
+/// passes and the stretches between them keep separate step-size memories all the same (0.7 %
+/// fewer evaluations at 15,500 rpm with W = 2 mm).
 struct PassLandings<'a, I> {
     bearing: &'a StepSystem<'a>,
     events: I,
@@ -214,12 +217,12 @@ struct PassLandings<'a, I> {
     horizon: f64,
     /// An event this close after the current time is where the last step ended \[s\].
     sliver: f64,
-    /// Passes too close for the high-order pair to pay: every piece is rough.
+    /// Passes too close for the high-order pair to pay: every piece is low-order.
     all_rough: bool,
 }
 
 impl<I: Iterator<Item = f64>> Landings for PassLandings<'_, I> {
-    fn next_after(&mut self, t: f64) -> (f64, bool) {
+    fn next_after(&mut self, t: f64) -> Piece {
         let end = loop {
             if self.pending.is_none() {
                 self.pending = self.events.next();
@@ -230,9 +233,11 @@ impl<I: Iterator<Item = f64>> Landings for PassLandings<'_, I> {
                 _ => break self.horizon,
             }
         };
-        (
+        let rough = self.bearing.in_defect_pass(0.5 * (t + end));
+        Piece {
             end,
-            self.all_rough || self.bearing.in_defect_pass(0.5 * (t + end)),
-        )
+            rough,
+            low_order: self.all_rough || rough,
+        }
     }
 }
