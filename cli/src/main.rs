@@ -5,6 +5,7 @@ mod conclusions;
 mod csvplot;
 mod cwru;
 mod error;
+mod files;
 mod identify;
 mod mat;
 mod matching;
@@ -357,8 +358,7 @@ fn run(cli: Cli) -> Result<(), CliError> {
                     }
                 );
                 let md = conclusions::render_markdown(&conclusions, &provenance);
-                let path = out.join("conclusions.md");
-                std::fs::write(&path, md).map_err(|e| CliError::io(&path, e))?;
+                files::write_text(&out.join("conclusions.md"), &md)?;
                 for c in &conclusions {
                     say!("conclusion {}: {:?}", c.number, c.verdict());
                 }

@@ -11,6 +11,7 @@ use fmu_core::Causality;
 use serde::Serialize;
 
 use crate::error::CliError;
+use crate::files::{write_json, write_spectrum_csv};
 use crate::plot::{draw_figure, min_max_decimated, spectrum_points, Marker, Panel, Series};
 use crate::run::{Recording, RunSpec};
 
@@ -41,28 +42,6 @@ pub fn write_signal_csv(path: &Path, recording: &Recording) -> Result<(), CliErr
                 value => write!(out, ",{:e}", value.as_float().expect("a number")),
             }
             .map_err(io)?;
-        }
-        writeln!(out).map_err(io)?;
-    }
-    out.flush().map_err(io)
-}
-
-/// Writes spectra sharing one frequency grid as CSV: `frequency_hz` then one column per spectrum.
-pub fn write_spectrum_csv(path: &Path, columns: &[(&str, &Spectrum)]) -> Result<(), CliError> {
-    let io = |e| CliError::io(path, e);
-    let mut out = std::io::BufWriter::new(std::fs::File::create(path).map_err(io)?);
-    let names: Vec<&str> = columns.iter().map(|c| c.0).collect();
-    writeln!(out, "frequency_hz,{}", names.join(",")).map_err(io)?;
-    let Some((_, first)) = columns.first() else {
-        return out.flush().map_err(io);
-    };
-    debug_assert!(columns
-        .iter()
-        .all(|(_, s)| s.amplitudes.len() == first.amplitudes.len()));
-    for k in 0..first.amplitudes.len() {
-        write!(out, "{:e}", first.frequency(k)).map_err(io)?;
-        for (_, s) in columns {
-            write!(out, ",{:e}", s.amplitudes[k]).map_err(io)?;
         }
         writeln!(out).map_err(io)?;
     }
@@ -191,12 +170,7 @@ pub fn simulate(spec: &RunSpec, out: &Path) -> Result<SimulateReport, CliError> 
         &[("amplitude", &spectrum), ("envelope_amplitude", &envelope)],
     )?;
     let report = statistics_report(spec, signal_name, &statistics, &frequencies, envelope_line);
-    let json_path = out.join("statistics.json");
-    std::fs::write(
-        &json_path,
-        serde_json::to_string_pretty(&report).expect("JSON of plain numbers"),
-    )
-    .map_err(|e| CliError::io(&json_path, e))?;
+    write_json(&out.join("statistics.json"), &report)?;
 
     let envelope_max = (3.5 * bpfi).min(spec.sample_rate / 2.0);
     let panels = record_panels(

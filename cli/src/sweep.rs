@@ -14,6 +14,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::CliError;
+use crate::files::{write_json, write_text};
 use crate::plot::{ColorScale, Panel, Series};
 use crate::run::{on_threads, RunSpec};
 
@@ -328,7 +329,7 @@ fn write_rows(path: &Path, rows: &[SweepRow]) -> Result<(), CliError> {
         text.push_str(&row.to_csv());
         text.push('\n');
     }
-    std::fs::write(&temporary, text).map_err(|e| CliError::io(&temporary, e))?;
+    write_text(&temporary, &text)?;
     std::fs::rename(&temporary, path).map_err(|e| CliError::io(path, e))
 }
 
@@ -369,11 +370,7 @@ pub fn run_sweep(job: &SweepJob) -> Result<SweepOutcome, CliError> {
             )));
         }
     }
-    std::fs::write(
-        &settings_path,
-        serde_json::to_string_pretty(&settings).expect("plain data"),
-    )
-    .map_err(|e| CliError::io(&settings_path, e))?;
+    write_json(&settings_path, &settings)?;
 
     let mut pending: Vec<(Figure, GridPoint)> = Vec::new();
     let mut files = BTreeMap::new();

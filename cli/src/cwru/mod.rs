@@ -33,11 +33,11 @@ pub use report::{markdown_table, simulate_case, CwruReport, SimulatedReport};
 use figure::draw_comparison;
 
 use crate::error::CliError;
+use crate::files::{write_json, write_spectrum_csv, write_text};
 use crate::identify::rate_from_file_name;
 use crate::mat::{read_cwru, Channel};
 use crate::matching::{CaseChoice, MatchingCase, MatchingDefaults};
 use crate::run::RunSpec;
-use crate::simulate::write_spectrum_csv;
 
 /// Standard gravity \[m/s²\]: CWRU records are in g.
 pub const STANDARD_GRAVITY: f64 = 9.80665;
@@ -259,15 +259,8 @@ pub fn cwru(job: &CwruJob) -> Result<CwruReport, CliError> {
         &job.out.join("envelope_simulated.csv"),
         &[("envelope_amplitude_g", &simulated.envelope)],
     )?;
-    let report_path = job.out.join("report.json");
-    std::fs::write(
-        &report_path,
-        serde_json::to_string_pretty(&report).expect("plain data"),
-    )
-    .map_err(|e| CliError::io(&report_path, e))?;
-    let table_path = job.out.join("table.md");
-    std::fs::write(&table_path, markdown_table(&report))
-        .map_err(|e| CliError::io(&table_path, e))?;
+    write_json(&job.out.join("report.json"), &report)?;
+    write_text(&job.out.join("table.md"), &markdown_table(&report))?;
     draw_comparison(
         &job.out.join("cwru.png"),
         &report,

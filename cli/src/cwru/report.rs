@@ -10,9 +10,10 @@ use super::{
     SimulatedSignal, SETTLE,
 };
 use crate::error::CliError;
+use crate::files::{write_json, write_spectrum_csv, write_text};
 use crate::mat::Channel;
 use crate::matching::{CaseChoice, MatchingCase, MatchingDefaults};
-use crate::simulate::{write_spectrum_csv, PassFrequencies};
+use crate::simulate::PassFrequencies;
 
 /// The simulated side of the report: the case and what its signal shows.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -245,7 +246,7 @@ pub fn simulate_case(
     for (k, v) in simulated.signal_g.iter().enumerate() {
         text.push_str(&format!("{:e},{v:e}\n", case.spec.sample_time(k)));
     }
-    std::fs::write(&csv, text).map_err(|e| CliError::io(&csv, e))?;
+    write_text(&csv, &text)?;
     let report = CaseReport {
         fault_code: case.fault.to_string(),
         shaft_hz: f.shaft,
@@ -255,11 +256,6 @@ pub fn simulate_case(
         envelope_resolution_hz: simulated.envelope.frequency_step,
         case,
     };
-    let path = out.join("report.json");
-    std::fs::write(
-        &path,
-        serde_json::to_string_pretty(&report).expect("plain data"),
-    )
-    .map_err(|e| CliError::io(&path, e))?;
+    write_json(&out.join("report.json"), &report)?;
     Ok(report)
 }

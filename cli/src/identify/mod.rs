@@ -26,6 +26,7 @@ pub use slip::{fit_slip, SlipFit, SLIP_HARMONICS};
 
 use crate::cwru::{analyse, fault_frequency, STANDARD_GRAVITY};
 use crate::error::CliError;
+use crate::files::write_json;
 use crate::mat::{read_cwru, Channel};
 use crate::matching::{cwru_bearing, FaultCode, MatchingDefaults, NOMINAL_RPM};
 use crate::psd::{band_power, resonance, welch_psd, Resonance};
@@ -208,15 +209,62 @@ pub fn shared_resonance(features: &[SpectralFeatures]) -> Option<Resonance> {
     )
 }
 
+/// Steps 1 and 2 of the module docs: the sensor resonance and the noise, read from the records
+/// without a simulation.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct SensorAndNoise {
+    /// The resonance of the faulty records' normalised PSDs, taken as the sensor's.
+    pub shared_resonance: Resonance,
+    /// The healthy records' mean RMS, taken as the sensor noise \[g\]; 0 without one.
+    pub healthy_rms_g: f64,
+}
+
+impl SensorAndNoise {
+    /// From the records' features; an error naming `data` when none of them is faulty.
+    pub fn of(features: &[SpectralFeatures], data: &Path) -> Result<SensorAndNoise, CliError> {
+        let shared_resonance = shared_resonance(features).ok_or_else(|| CliError::Input {
+            path: data.to_path_buf(),
+            problem: "holds no faulty record (IR, OR or B) to read the sensor resonance from"
+                .into(),
+        })?;
+        let healthy: Vec<f64> = features
+            .iter()
+            .filter(|f| f.fault == FaultCode::Normal.to_string())
+            .map(|f| f.statistics.rms)
+            .collect();
+        let healthy_rms_g = if healthy.is_empty() {
+            0.0
+        } else {
+            healthy.iter().sum::<f64>() / healthy.len() as f64
+        };
+        Ok(SensorAndNoise {
+            shared_resonance,
+            healthy_rms_g,
+        })
+    }
+
+    /// `defaults` with this sensor resonance and noise.
+    pub fn apply(&self, defaults: MatchingDefaults) -> MatchingDefaults {
+        MatchingDefaults {
+            housing: HousingParams {
+                sensor_frequency: self.shared_resonance.peak_hz,
+                sensor_damping_ratio: self.shared_resonance.damping_ratio,
+                ..defaults.housing
+            },
+            sensor_noise: self.healthy_rms_g * STANDARD_GRAVITY,
+            ..defaults
+        }
+    }
+}
+
 /// What `bearing identify` found.
 #[derive(Clone, Debug, Serialize)]
 pub struct Identification {
     /// Per record: statistics, 2–4 kHz power share, resonance.
     pub records: Vec<SpectralFeatures>,
-    /// The resonance of the faulty records' normalised PSDs, taken as the sensor's.
-    pub shared_resonance: Resonance,
-    /// The healthy records' RMS, taken as the sensor noise \[g\].
-    pub healthy_rms_g: f64,
+    /// The sensor resonance and noise (steps 1 and 2).
+    #[serde(flatten)]
+    pub sensor: SensorAndNoise,
     /// The grid searched.
     pub grid: Grid,
     /// Simulated record length of each grid run \[s\].
@@ -244,30 +292,8 @@ pub fn identify(
         .collect::<Result<Vec<_>, _>>()?;
     std::fs::create_dir_all(out).map_err(|e| CliError::io(out, e))?;
     plot_psds(&features, &out.join("psd.png"))?;
-    let shared = shared_resonance(&features).ok_or_else(|| CliError::Input {
-        path: data.to_path_buf(),
-        problem: "holds no faulty record (IR, OR or B) to read the sensor resonance from".into(),
-    })?;
-    let healthy: Vec<f64> = features
-        .iter()
-        .filter(|f| f.fault == FaultCode::Normal.to_string())
-        .map(|f| f.statistics.rms)
-        .collect();
-    let healthy_rms_g = if healthy.is_empty() {
-        0.0
-    } else {
-        healthy.iter().sum::<f64>() / healthy.len() as f64
-    };
-    let start = MatchingDefaults::default();
-    let base = MatchingDefaults {
-        housing: HousingParams {
-            sensor_frequency: shared.peak_hz,
-            sensor_damping_ratio: shared.damping_ratio,
-            ..start.housing
-        },
-        sensor_noise: healthy_rms_g * STANDARD_GRAVITY,
-        ..start
-    };
+    let sensor = SensorAndNoise::of(&features, data)?;
+    let base = sensor.apply(MatchingDefaults::default());
     let targets = records
         .iter()
         .filter(|r| r.fault != FaultCode::Normal)
@@ -293,20 +319,14 @@ pub fn identify(
     };
     let identification = Identification {
         records: features,
-        shared_resonance: shared,
-        healthy_rms_g,
+        sensor,
         grid: grid.clone(),
         duration_s: duration,
         fits,
         slip_fit,
         defaults,
     };
-    let path = out.join("identify.json");
-    std::fs::write(
-        &path,
-        serde_json::to_string_pretty(&identification).expect("plain data"),
-    )
-    .map_err(|e| CliError::io(&path, e))?;
+    write_json(&out.join("identify.json"), &identification)?;
     Ok(identification)
 }
 
@@ -330,7 +350,7 @@ pub fn render(id: &Identification, best: usize) -> String {
             r.resonance.damping_ratio
         );
     }
-    let sr = &id.shared_resonance;
+    let sr = &id.sensor.shared_resonance;
     let _ = writeln!(
         s,
         "sensor resonance (faulty records' normalised PSDs): {:.0} Hz, half power {:.0}-{:.0} Hz, \
@@ -341,8 +361,8 @@ pub fn render(id: &Identification, best: usize) -> String {
         sr.half_power_hz.0,
         sr.half_power_hz.1,
         sr.damping_ratio,
-        id.healthy_rms_g,
-        id.healthy_rms_g * STANDARD_GRAVITY,
+        id.sensor.healthy_rms_g,
+        id.sensor.healthy_rms_g * STANDARD_GRAVITY,
         id.fits.len(),
         id.fits.first().map_or(0, |f| f.records.len()),
         id.duration_s,
@@ -439,18 +459,22 @@ mod tests {
             .iter()
             .map(|r| spectral_features(r).unwrap())
             .collect();
-        let shared = shared_resonance(&features).unwrap();
-        let housing = HousingParams::default();
+        let sensor = SensorAndNoise::of(&features, Path::new("records")).unwrap();
+        let shipped = MatchingDefaults::default();
+        let identified = sensor.apply(shipped);
+        let (housing, found) = (shipped.housing, identified.housing);
         assert!(
-            (shared.peak_hz - housing.sensor_frequency).abs() < 1.0,
-            "{shared:?}"
+            (found.sensor_frequency - housing.sensor_frequency).abs() < 1.0,
+            "{sensor:?}"
         );
         assert!(
-            (shared.damping_ratio - housing.sensor_damping_ratio).abs() < 1e-4,
-            "{shared:?}"
+            (found.sensor_damping_ratio - housing.sensor_damping_ratio).abs() < 1e-4,
+            "{sensor:?}"
         );
-        let healthy = features.iter().find(|f| f.fault == "normal").unwrap();
-        assert!((healthy.statistics.rms * STANDARD_GRAVITY - SENSOR_NOISE).abs() < 1e-4);
+        assert!(
+            (identified.sensor_noise - SENSOR_NOISE).abs() < 1e-4,
+            "{sensor:?}"
+        );
         // the faulty records carry most of their power in 2–4 kHz, the healthy one does not
         for f in &features {
             let faulty = f.fault != "normal";
