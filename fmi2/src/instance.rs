@@ -5,7 +5,7 @@
 pub use fmu_core::time::{communication_tolerance, StepGrid};
 use fmu_core::Fault;
 
-use crate::logging::HostLogger;
+use crate::api::HostLogger;
 use crate::machine::{Call, MachineState};
 use crate::variable::{check_settable, Variable};
 
@@ -34,6 +34,13 @@ impl fmu_core::instance::Version for Fmi2 {
     // fmi2Get* and fmi2Set* take one value per value reference.
     const N_VALUES: &'static str = "nvr";
     const SETUP_EXPERIMENT: Call = Call::SetupExperiment;
+    const VALUES: &'static str = "value";
+
+    const STATE_TAG: u64 = crate::state::STATE_MAGIC;
+    const STATE_MAGIC: [u8; 8] = crate::state::MAGIC;
+    const IDENTITY: &'static str = "GUID";
+    // fmi2GetFMUstate is refused in the error state: a state saved there would only save the error.
+    const NEVER_SAVED: Option<MachineState> = Some(MachineState::Error);
 
     fn check_settable(variable: &'static Variable, state: MachineState) -> Result<(), Fault> {
         check_settable(variable, state)

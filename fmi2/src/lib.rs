@@ -18,16 +18,17 @@
 //! export is caught and handled the same way, with the panic's text in the log. There is no
 //! global state: every instance owns all its data.
 //!
-//! Files: [`types`] (C types and the status mapping), [`logging`], [`machine`] (states and
-//! per-function masks), [`variable`] (which variable may be set in which state), [`instance`]
-//! (lifecycle), [`state`] (FMU states), [`api`] (the C-ABI functions, generic), [`export`] (the
-//! macro). What is not FMI-2-specific (the model trait, the variable table, [`Fault`], the state
-//! framing, the log categories) is in `fmu_core`, re-exported here.
+//! Files: [`types`] (C types and the status mapping), [`machine`] (states and per-function
+//! masks), [`variable`] (which variable may be set in which state), [`instance`] (what FMI 2.0
+//! tells the shared instance), [`state`] (the magic of its FMU states), [`api`] (the C-ABI
+//! functions, generic; `api/ffi.rs` holds what touches host pointers and the host's logger),
+//! [`export`] (the macro). What is not FMI-2-specific (the model trait, the variable table, the
+//! instance's lifecycle and value checks, [`Fault`], logging, FMU states and their framing, the
+//! log categories, the panic guard) is in `fmu_core`, re-exported here where tests use it.
 
 pub mod api;
 pub mod export;
 pub mod instance;
-pub mod logging;
 pub mod machine;
 pub mod state;
 pub mod types;

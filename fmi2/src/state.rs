@@ -9,7 +9,6 @@ pub use fmu_core::state_format::{crc32, frame, FORMAT_VERSION, HEADER_LEN, TRAIL
 use fmu_core::{Fault, FmuModel};
 
 use crate::instance::{Core, Fmi2};
-use crate::machine::MachineState;
 
 /// First bytes of every serialized state of this glue.
 pub const MAGIC: [u8; 8] = *b"FMI2STAT";
@@ -19,14 +18,6 @@ pub const STATE_MAGIC: u64 = u64::from_le_bytes(*b"FMI2SAVE");
 
 /// What an fmi2FMUstate points to.
 pub type SavedState<M> = fmu_core::saved::SavedState<Fmi2, M>;
-
-impl fmu_core::saved::SavedStates for Fmi2 {
-    const STATE_TAG: u64 = STATE_MAGIC;
-    const MAGIC: [u8; 8] = MAGIC;
-    const IDENTITY: &'static str = "GUID";
-    // fmi2GetFMUstate is refused in the error state: a state saved there would only save the error.
-    const NEVER_SAVED: Option<MachineState> = Some(MachineState::Error);
-}
 
 /// The serialized form of a saved core.
 pub fn serialize<M: FmuModel>(core: &Core<M>) -> Result<Vec<u8>, Fault> {

@@ -18,17 +18,16 @@
 //! the same way. There is no global state: every instance owns all its data.
 //!
 //! Files: [`types`] (C types), [`machine`] (states and per-function masks), [`variable`] (the
-//! FMI 3.0 variable table and its rules), [`logging`] (the host's callback), [`model`] (the FMI
-//! 3.0 part of the model trait), [`instance`] (what FMI 3.0 tells the shared instance, and what
-//! only it has), [`state`] (the magic and identity of its FMU states), [`api`] (the C-ABI
-//! functions, generic), [`export`] (the macro). What both FMI versions share (the instance's
+//! FMI 3.0 variable table and its rules), [`model`] (the FMI 3.0 part of the model trait),
+//! [`instance`] (what FMI 3.0 tells the shared instance, and what only it has), [`state`] (the
+//! magic of its FMU states), [`api`] (the C-ABI functions, generic; `api/ffi.rs` holds what
+//! touches host pointers and the host's logger), [`export`] (the macro). What both FMI versions share (the instance's
 //! lifecycle, time keeping and value checks, [`Fault`], logging, FMU states and their bytes, the
 //! panic guard) is in `fmu_core`.
 
 pub mod api;
 pub mod export;
 pub mod instance;
-pub mod logging;
 pub mod machine;
 pub mod model;
 pub mod state;

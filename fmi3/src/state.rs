@@ -15,35 +15,13 @@
 //! the first check that failed and leaves the instance unchanged. f64 values travel as their exact
 //! bits, so a restored instance continues bit-identically.
 
-pub use fmu_core::state_format::{FORMAT_VERSION, HEADER_LEN, TRAILER_LEN};
-use fmu_core::Fault;
+pub use fmu_core::state_format::FORMAT_VERSION;
 
-use crate::instance::{Core, Fmi3};
-use crate::model::Fmi3Model;
+/// What an fmi3FMUState points to.
+pub type SavedState<M> = fmu_core::saved::SavedState<crate::instance::Fmi3, M>;
 
 /// First bytes of every serialized state.
 pub const MAGIC: [u8; 8] = *b"FMI3STAT";
 
 /// Tag at the start of every in-memory FMU state.
 pub const STATE_MAGIC: u64 = u64::from_le_bytes(*b"FMI3SAVE");
-
-/// What an fmi3FMUState points to.
-pub type SavedState<M> = fmu_core::saved::SavedState<Fmi3, M>;
-
-impl fmu_core::saved::SavedStates for Fmi3 {
-    const STATE_TAG: u64 = STATE_MAGIC;
-    const MAGIC: [u8; 8] = MAGIC;
-    const IDENTITY: &'static str = "instantiationToken";
-    const NEVER_SAVED: Option<crate::machine::MachineState> = None;
-}
-
-/// The serialized form of a saved core.
-pub fn serialize<M: Fmi3Model>(core: &Core<M>) -> Result<Vec<u8>, Fault> {
-    fmu_core::saved::serialize::<Fmi3, M>(M::info3().instantiation_token, core)
-}
-
-/// Reads a serialized state back, refusing anything that is not exactly what [`serialize`] wrote
-/// for this model.
-pub fn deserialize<M: Fmi3Model>(bytes: &[u8]) -> Result<Core<M>, Fault> {
-    fmu_core::saved::deserialize::<Fmi3, M>(M::info3().instantiation_token, bytes)
-}

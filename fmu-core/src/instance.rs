@@ -32,6 +32,18 @@ pub trait Version: 'static {
     const N_VALUES: &'static str;
     /// The function that gives the stop time (fmi2SetupExperiment, fmi3EnterInitializationMode).
     const SETUP_EXPERIMENT: Self::Call;
+    /// How the log of a Set function names its values argument.
+    const VALUES: &'static str;
+
+    /// Tag at the start of every in-memory FMU state ([`crate::saved::SavedState`]).
+    const STATE_TAG: u64;
+    /// First bytes of every serialized FMU state.
+    const STATE_MAGIC: [u8; 8];
+    /// What the FMU's identity in an FMU state is called in messages ("GUID",
+    /// "instantiationToken").
+    const IDENTITY: &'static str;
+    /// A state no FMU state is saved in (FMI 2.0's error state), if any.
+    const NEVER_SAVED: Option<State<Self>>;
 
     /// Whether a Set function may change `variable` in `state` (the standard's rules per
     /// causality and variability); the fault says why not.
@@ -43,6 +55,23 @@ pub trait Version: 'static {
 
 /// The lifecycle states of a version.
 pub type State<V> = <<V as Version>::Call as Function>::State;
+
+/// The FMU identity a host passed at instantiation (`argument`: fmuGUID, instantiationToken)
+/// against this FMU's, `ours`; the error is the reason to log.
+pub fn check_identity<V: Version>(
+    argument: &str,
+    given: Option<&str>,
+    ours: &str,
+) -> Result<(), String> {
+    match given {
+        None => Err(format!("{argument} must not be NULL")),
+        Some(given) if given != ours => Err(format!(
+            "{argument} {given} is not this FMU's {} {ours}: modelDescription.xml and the binary come from different builds",
+            V::IDENTITY
+        )),
+        Some(_) => Ok(()),
+    }
+}
 
 /// Everything an FMU state saves: the lifecycle state, the model and the time keeping.
 #[derive(Clone, Debug)]
@@ -101,6 +130,24 @@ impl<V: Version, M: FmuModel> Instance<V, M> {
             logger,
             core: Core::new(State::<V>::INSTANTIATED),
         }
+    }
+
+    /// A new instance on the heap, its instantiation logged (category logEvents) by `function`
+    /// with the model `identifier` and the FMU's identity `ours`.
+    pub fn instantiated(
+        function: &str,
+        logger: Logger<V::Sink>,
+        identifier: &str,
+        ours: &str,
+    ) -> Box<Instance<V, M>> {
+        let instance = Box::new(Instance::new(logger));
+        let message = format!(
+            "{function}: instance {:?} of {identifier} ({} {ours})",
+            instance.logger.instance_name(),
+            V::IDENTITY
+        );
+        instance.logger.log(Status::Ok, LOG_EVENTS, &message);
+        instance
     }
 
     /// Whether the tag is intact.
@@ -393,17 +440,19 @@ impl<V: Version, M: FmuModel> Instance<V, M> {
         Ok(Status::Ok)
     }
 
-    /// A setter of scalars: checks, without allocating (the inputs are set every step), that every
+    /// A setter of scalars, logged (category logCalls): checks, without allocating (the inputs are set every step), that every
     /// value reference names a scalar of this kind that may be set now, that there is one value
     /// per reference and that `check` accepts each value; then `apply` sets them all or none.
-    pub fn set_scalars<T: Copy>(
+    pub fn set_scalars<T: Copy + std::fmt::Debug>(
         &mut self,
+        call: V::Call,
         table: &'static [V::Row],
         (vrs, values): (&[ValueReference], &[T]),
         kind: <V::Row as TableRow>::Kind,
         check: impl Fn(&'static V::Row, T) -> Result<(), Fault>,
         apply: impl FnOnce(&mut M, &[ValueReference], &[T]) -> Result<(), ModelFault>,
     ) -> Result<Status, Fault> {
+        self.log_call(call, || format!("vr={vrs:?}, {}={values:?}", V::VALUES));
         for vr in vrs {
             let v = lookup(table, *vr, kind)?;
             V::check_settable(v, self.core.state)?;

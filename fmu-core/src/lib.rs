@@ -11,6 +11,7 @@
 
 pub mod categories;
 pub mod fault;
+pub mod host;
 pub mod instance;
 pub mod logging;
 pub mod machine;

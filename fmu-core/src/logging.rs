@@ -34,6 +34,11 @@ impl<S: LogSink> Logger<S> {
         }
     }
 
+    /// The instance's name, as the host gave it.
+    pub fn instance_name(&self) -> &str {
+        &self.instance_name
+    }
+
     /// Whether a debug (OK) message of this category would be sent.
     pub fn enabled(&self, category: LogCategory) -> bool {
         LOG_CATEGORIES

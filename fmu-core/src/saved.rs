@@ -9,24 +9,15 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::categories::LOG_EVENTS;
 use crate::fault::Fault;
-use crate::instance::{Core, State, Version};
+use crate::fault::Status;
+use crate::instance::{Core, Instance, State, Version};
+use crate::machine::Function;
 use crate::machine::Lifecycle;
 use crate::model::{Experiment, FmuModel};
 use crate::state_format::{frame, unframe};
 use crate::time::StepGrid;
-
-/// What a version's glue adds to the shared FMU states.
-pub trait SavedStates: Version {
-    /// Tag at the start of every in-memory FMU state.
-    const STATE_TAG: u64;
-    /// First bytes of every serialized state.
-    const MAGIC: [u8; 8];
-    /// What the FMU's identity is called in messages ("GUID", "instantiationToken").
-    const IDENTITY: &'static str;
-    /// A state no FMU state is saved in (FMI 2.0's error state), if any.
-    const NEVER_SAVED: Option<State<Self>>;
-}
 
 /// What an FMU state handle points to (`repr(C)`, tag first, like
 /// [`crate::instance::Instance`]).
@@ -39,7 +30,7 @@ pub struct SavedState<V: Version, M> {
     pub core: Core<M, State<V>>,
 }
 
-impl<V: SavedStates, M: FmuModel> SavedState<V, M> {
+impl<V: Version, M: FmuModel> SavedState<V, M> {
     /// Saves `core` of the FMU `identity`.
     pub fn new(identity: &'static str, core: Core<M, State<V>>) -> SavedState<V, M> {
         SavedState {
@@ -74,7 +65,7 @@ struct Body<S> {
 }
 
 /// The serialized form of a saved core of the FMU `identity`.
-pub fn serialize<V: SavedStates, M: FmuModel>(
+pub fn serialize<V: Version, M: FmuModel>(
     identity: &str,
     core: &Core<M, State<V>>,
 ) -> Result<Vec<u8>, Fault> {
@@ -90,17 +81,17 @@ pub fn serialize<V: SavedStates, M: FmuModel>(
     };
     let body = postcard::to_allocvec(&body)
         .map_err(|e| Fault::BadState(format!("cannot serialize: {e}")))?;
-    Ok(frame(&V::MAGIC, &body))
+    Ok(frame(&V::STATE_MAGIC, &body))
 }
 
 /// Reads a serialized state back, refusing anything that is not exactly what [`serialize`] wrote
 /// for this model.
-pub fn deserialize<V: SavedStates, M: FmuModel>(
+pub fn deserialize<V: Version, M: FmuModel>(
     identity: &str,
     bytes: &[u8],
 ) -> Result<Core<M, State<V>>, Fault> {
     let refuse = |why: String| Err(Fault::BadState(why));
-    let body = unframe(&V::MAGIC, bytes).map_err(Fault::BadState)?;
+    let body = unframe(&V::STATE_MAGIC, bytes).map_err(Fault::BadState)?;
     let (body, rest): (Body<M::Snapshot>, &[u8]) = match postcard::take_from_bytes(body) {
         Ok(x) => x,
         Err(e) => return refuse(format!("the body does not decode: {e}")),
@@ -143,4 +134,47 @@ pub fn deserialize<V: SavedStates, M: FmuModel>(
         terminated: body.terminated,
         last_successful_time: body.last_successful_time,
     })
+}
+
+impl<V: Version, M: FmuModel> Instance<V, M> {
+    /// GetFMUState: a copy of the instance's core, to keep in an FMU state.
+    pub fn save(&self, call: V::Call) -> Core<M, State<V>> {
+        let message = format!("{}: saved at t = {} s", call.name(), self.core.time);
+        self.logger.log(Status::Ok, LOG_EVENTS, &message);
+        self.core.clone()
+    }
+
+    /// SetFMUState: values, time and lifecycle state as saved (also the way out of an error).
+    pub fn restore(&mut self, call: V::Call, saved: &SavedState<V, M>) -> Result<Status, Fault> {
+        self.core = saved.core.clone();
+        self.core.dirty = true;
+        let message = format!(
+            "{}: restored t = {} s, state {}",
+            call.name(),
+            self.core.time,
+            self.core.state
+        );
+        self.logger.log(Status::Ok, LOG_EVENTS, &message);
+        Ok(Status::Ok)
+    }
+}
+
+/// SerializeFMUState: the bytes of `saved`, when `size` is what `size_function`
+/// (SerializedFMUStateSize) returns for it.
+pub fn serialize_sized<V: Version, M: FmuModel>(
+    identity: &str,
+    saved: &SavedState<V, M>,
+    size: usize,
+    size_function: V::Call,
+) -> Result<Vec<u8>, Fault> {
+    let bytes = serialize::<V, M>(identity, &saved.core)?;
+    if size != bytes.len() {
+        let reason = format!(
+            "must be {}, the value {} returns for this state",
+            bytes.len(),
+            size_function.name()
+        );
+        return Err(Fault::invalid("size", size, reason));
+    }
+    Ok(bytes)
 }

@@ -2,14 +2,15 @@
 //! each in a `#[no_mangle] extern "C"` function of the standard's name; tests call these directly
 //! with a fake model.
 //!
-//! Every function body runs inside the panic guard ([`guard`], [`with_instance`]); pointers are
-//! checked before use (NULL with a count of 0 is an empty array, NULL with a count > 0 is
-//! fmi2Error); then the state machine; then the safe [`Instance`] method. A refused call is
-//! logged as "function: what was wrong" and puts the instance into the error state.
+//! Every function body runs inside the panic guard ([`with_instance`]); pointers are checked
+//! before use (NULL with a count of 0 is an empty array, NULL with a count > 0 is fmi2Error);
+//! then the state machine; then the shared [`Instance`] method. A refused call is logged as
+//! "function: what was wrong" and puts the instance into the error state.
 //!
-//! Files: this one (the guard around every call, instances, lifecycle, values), [`pointers`]
-//! (host pointers checked into references), [`states`] (FMU states), [`stepping`] (fmi2DoStep,
-//! the status functions, and what this FMU does not provide).
+//! Files: this one (instances, lifecycle, values), [`ffi`] (host pointers into references, the
+//! host's logger, the guard around every call and the table macro that writes each function),
+//! [`states`] (FMU states), [`stepping`] (fmi2DoStep, the status functions, and what this FMU
+//! does not provide).
 //!
 //! # Safety
 //!
@@ -20,81 +21,28 @@
 use std::ffi::{c_char, c_int};
 use std::ptr;
 
-use fmu_core::categories::{LOG_EVENTS, LOG_STATUS_ERROR};
-use fmu_core::logging::c_string;
+use fmu_core::categories::LOG_STATUS_ERROR;
+use fmu_core::instance::check_identity;
+use fmu_core::logging::LogSink;
 pub use fmu_core::panic::{guard, panic_message};
-use fmu_core::{Fault, FmuModel, Kind, Status, TableRow};
+use fmu_core::{Fault, FmuModel, Kind, ModelFault, Status, TableRow};
 
-use crate::instance::{Instance, INSTANCE_MAGIC};
-use crate::logging::{send, HostLogger, Logger};
+use crate::instance::Instance;
 use crate::machine::Call;
 use crate::types::*;
+use crate::variable::Variable;
 
-mod pointers;
+pub(crate) mod ffi;
 mod states;
 mod stepping;
 
-use pointers::*;
+use ffi::{api, slice, slice_mut, string, strings};
+pub use ffi::{with_instance, HostLogger};
 pub use states::*;
 pub use stepping::*;
 
-/// The instance behind `c`, if it is one of this model's (NULL, misaligned and untagged
-/// pointers are refused).
-///
-/// # Safety
-/// `c` is NULL or points to memory that may be read as an `Instance<M>`.
-unsafe fn instance_mut<'a, M: FmuModel>(c: fmi2Component) -> Option<&'a mut Instance<M>> {
-    let p = c.cast::<Instance<M>>();
-    if p.is_null() || !p.is_aligned() {
-        return None;
-    }
-    // SAFETY: non-NULL and aligned; read only the leading tag (repr(C)) before taking a reference,
-    // so that a pointer to a smaller object (an FMU state, say) is refused without reading past it.
-    if unsafe { p.cast::<u64>().read() } != INSTANCE_MAGIC {
-        return None;
-    }
-    // SAFETY: tagged as an instance created by fmi2Instantiate.
-    let instance = unsafe { &mut *p };
-    instance.magic_ok().then_some(instance)
-}
-
-/// Runs `body` for the instance behind `c` inside the panic guard, after the state-machine check.
-/// A fault or a panic is logged with the function's name, puts the instance into the error state
-/// and returns fmi2Error. A NULL or foreign `c` returns fmi2Error (there is no logger to tell).
-///
-/// # Safety
-/// As [`instance_mut`].
-pub unsafe fn with_instance<M: FmuModel>(
-    c: fmi2Component,
-    call: Call,
-    body: impl FnOnce(&mut Instance<M>) -> Result<Status, Fault>,
-) -> fmi2Status {
-    guard(
-        |message| {
-            // SAFETY: as the caller guarantees; the borrow of the panicked body has ended.
-            if let Some(instance) = unsafe { instance_mut::<M>(c) } {
-                instance.fail(call, &Fault::Panic(message));
-            }
-            fmi2Status::fmi2Error
-        },
-        || {
-            // SAFETY: as the caller guarantees.
-            let Some(instance) = (unsafe { instance_mut::<M>(c) }) else {
-                return fmi2Status::fmi2Error;
-            };
-            match instance.check_state(call).and_then(|()| body(instance)) {
-                Ok(status) => status.into(),
-                Err(fault) => {
-                    instance.fail(call, &fault);
-                    fault.status().into()
-                }
-            }
-        },
-    )
-}
-
-// ---------------------------------------------------------------------------------------------
-// Platform, version, instances
+/// An instance's logger: the shared debug-category filter over the host's callback.
+pub type Logger = fmu_core::logging::Logger<HostLogger>;
 
 /// fmi2GetTypesPlatform: "default" (static; guarded like every other export all the same).
 pub fn get_types_platform() -> *const c_char {
@@ -120,62 +68,45 @@ pub unsafe fn instantiate<M: FmuModel>(
     _visible: fmi2Boolean,
     logging_on: fmi2Boolean,
 ) -> fmi2Component {
+    const FUNCTION: &str = "fmi2Instantiate";
     if functions.is_null() {
         return ptr::null_mut();
     }
     // SAFETY: non-NULL; the host's struct of fmi2CallbackFunctions layout; copied, not kept.
     let callbacks = unsafe { ptr::read_unaligned(functions) };
+    let sink = HostLogger {
+        callback: callbacks.logger,
+        environment: callbacks.componentEnvironment,
+    };
     // SAFETY: NULL or a NUL-terminated string.
-    let name = unsafe { string(instance_name) };
-    let shown_name = c_string(name.as_deref().unwrap_or(""));
-    let refuse = |message: String| {
-        send(
-            callbacks.logger,
-            callbacks.componentEnvironment,
-            &shown_name,
-            fmi2Status::fmi2Error,
-            LOG_STATUS_ERROR,
-            &format!("fmi2Instantiate: {message}"),
-        );
+    let name = unsafe { string(instance_name) }.unwrap_or_default();
+    // SAFETY: NULL or a NUL-terminated string.
+    let guid = unsafe { string(fmu_guid) };
+    let refuse = |sink: &HostLogger, message: String| {
+        let message = format!("{FUNCTION}: {message}");
+        sink.send(&name, Status::Error, LOG_STATUS_ERROR, &message);
         ptr::null_mut()
     };
     guard(
-        |message| refuse(format!("internal error (panic): {message}")),
+        |message| refuse(&sink, format!("internal error (panic): {message}")),
         || {
-            let name = match name.as_deref() {
-                None | Some("") => return refuse("instanceName must be a non-empty string".into()),
-                Some(n) => n,
-            };
+            if name.is_empty() {
+                return refuse(&sink, "instanceName must be a non-empty string".into());
+            }
             if fmu_type != fmi2CoSimulation {
-                return refuse(format!(
+                return refuse(&sink, format!(
                     "fmuType = {fmu_type}: this FMU implements Co-Simulation (fmi2CoSimulation = 1) only"
                 ));
             }
             let ours = M::info().guid;
-            // SAFETY: NULL or a NUL-terminated string.
-            match unsafe { string(fmu_guid) } {
-                None => return refuse("fmuGUID must not be NULL".into()),
-                Some(g) if g != ours => {
-                    return refuse(format!(
-                        "fmuGUID {g} is not this FMU's GUID {ours}: modelDescription.xml and the binary come from different builds"
-                    ))
-                }
-                Some(_) => {}
+            if let Err(why) =
+                check_identity::<crate::instance::Fmi2>("fmuGUID", guid.as_deref(), ours)
+            {
+                return refuse(&sink, why);
             }
-            let sink = HostLogger {
-                callback: callbacks.logger,
-                environment: callbacks.componentEnvironment,
-            };
-            let logger = Logger::new(sink, name, logging_on != 0);
-            let instance = Box::new(Instance::<M>::new(logger));
-            instance.logger.log(
-                Status::Ok,
-                LOG_EVENTS,
-                &format!(
-                    "fmi2Instantiate: instance {name:?} of {} (GUID {ours})",
-                    M::info().identifier
-                ),
-            );
+            let logger = Logger::new(sink, &name, logging_on != 0);
+            let instance =
+                Instance::<M>::instantiated(FUNCTION, logger, M::info().identifier, ours);
             Box::into_raw(instance).cast()
         },
     )
@@ -186,191 +117,66 @@ pub unsafe fn instantiate<M: FmuModel>(
 /// # Safety
 /// See the module documentation.
 pub unsafe fn free_instance<M: FmuModel>(c: fmi2Component) {
+    // SAFETY: as the caller guarantees.
     guard(
         |_| (),
-        || {
-            // SAFETY: as the caller guarantees.
-            if let Some(instance) = unsafe { instance_mut::<M>(c) } {
-                let freed = "fmi2FreeInstance: instance freed";
-                instance.logger.log(Status::Ok, LOG_EVENTS, freed);
-                instance.clear_magic();
-                // SAFETY: allocated by Box::into_raw in `instantiate`, tag checked just now.
-                drop(unsafe { Box::from_raw(c.cast::<Instance<M>>()) });
-            }
-        },
+        || unsafe { ffi::free_instance::<M>(c, Call::FreeInstance) },
     )
 }
 
-/// fmi2SetDebugLogging.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn set_debug_logging<M: FmuModel>(
-    c: fmi2Component,
-    logging_on: fmi2Boolean,
-    n_categories: usize,
-    categories: *const fmi2String,
-) -> fmi2Status {
-    // SAFETY: as the caller guarantees.
-    unsafe {
-        with_instance::<M>(c, Call::SetDebugLogging, |instance| {
-            let pointers = slice(categories, n_categories, "categories")?;
-            let mut names = Vec::with_capacity(pointers.len());
-            for p in pointers {
-                match string(*p) {
-                    Some(name) => names.push(name),
-                    None => {
-                        return Err(Fault::NullArgument {
-                            argument: "categories[i]",
-                        })
-                    }
-                }
-            }
-            let names: Vec<&str> = names.iter().map(String::as_str).collect();
-            Ok(instance.set_debug_logging(Call::SetDebugLogging, logging_on != 0, &names))
-        })
-    }
-}
+api! {
+    /// fmi2SetDebugLogging.
+    fn set_debug_logging(logging_on: fmi2Boolean, n_categories: usize, categories: *const fmi2String) = SetDebugLogging |i, call| {
+        let names = strings(categories, n_categories, "categories")?;
+        let names: Vec<&str> = names.iter().map(String::as_str).collect();
+        Ok(i.set_debug_logging(call, logging_on != 0, &names))
+    };
+    /// fmi2SetupExperiment.
+    fn setup_experiment(tolerance_defined: fmi2Boolean, tolerance: fmi2Real, start_time: fmi2Real, stop_time_defined: fmi2Boolean, stop_time: fmi2Real) = SetupExperiment |i, call| {
+        i.log_call(call, || format!("toleranceDefined={tolerance_defined}, tolerance={tolerance}, startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time}"));
+        i.setup_experiment((tolerance_defined != 0).then_some(tolerance), start_time, (stop_time_defined != 0).then_some(stop_time))
+    };
+    /// fmi2EnterInitializationMode.
+    fn enter_initialization_mode() = EnterInitializationMode |i, _call| i.enter_initialization_mode();
+    /// fmi2ExitInitializationMode.
+    fn exit_initialization_mode() = ExitInitializationMode |i, call| i.exit_initialization_mode(call);
+    /// fmi2Terminate.
+    fn terminate() = Terminate |i, call| i.terminate(call);
+    /// fmi2Reset.
+    fn reset() = Reset |i, call| i.reset(call);
 
-// ---------------------------------------------------------------------------------------------
-// Lifecycle
-
-/// fmi2SetupExperiment.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn setup_experiment<M: FmuModel>(
-    c: fmi2Component,
-    tolerance_defined: fmi2Boolean,
-    tolerance: fmi2Real,
-    start_time: fmi2Real,
-    stop_time_defined: fmi2Boolean,
-    stop_time: fmi2Real,
-) -> fmi2Status {
-    // SAFETY: as the caller guarantees.
-    unsafe {
-        with_instance::<M>(c, Call::SetupExperiment, |instance| {
-            instance.log_call(Call::SetupExperiment, || {
-                format!("toleranceDefined={tolerance_defined}, tolerance={tolerance}, startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time}")
-            });
-            instance.setup_experiment(
-                (tolerance_defined != 0).then_some(tolerance),
-                start_time,
-                (stop_time_defined != 0).then_some(stop_time),
-            )
-        })
-    }
-}
-
-/// A function whose only argument is the instance: `body` of the instance `i` and the call.
-macro_rules! lifecycle {
-    ($(#[$doc:meta])* $name:ident, $call:ident, |$i:ident, $c:ident| $body:expr) => {
-        $(#[$doc])*
-        ///
-        /// # Safety
-        /// See the module documentation.
-        pub unsafe fn $name<M: FmuModel>(c: fmi2Component) -> fmi2Status {
-            let $c = Call::$call;
-            // SAFETY: as the caller guarantees.
-            unsafe { with_instance::<M>(c, $c, |$i| $body) }
-        }
+    /// fmi2GetReal.
+    fn get_real(vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real) = GetReal |i, _call|
+        i.get_scalars(M::info().variables, slice(vr, nvr, "vr[]")?, slice_mut(value, nvr, "value[]")?, Kind::Real, M::get_real);
+    /// fmi2GetInteger.
+    fn get_integer(vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Integer) = GetInteger |i, _call|
+        i.get_scalars(M::info().variables, slice(vr, nvr, "vr[]")?, slice_mut(value, nvr, "value[]")?, Kind::Integer, M::get_integer);
+    /// fmi2GetBoolean (fmi2True = 1, fmi2False = 0).
+    fn get_boolean(vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Boolean) = GetBoolean |i, _call|
+        i.get_scalars(M::info().variables, slice(vr, nvr, "vr[]")?, slice_mut(value, nvr, "value[]")?, Kind::Boolean, |m, vr| m.get_boolean(vr).map(i32::from));
+    /// fmi2SetReal: finite, inside min/max, settable in this state; all or nothing.
+    fn set_real(vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) = SetReal |i, call|
+        i.set_scalars(call, M::info().variables, (slice(vr, nvr, "vr[]")?, slice(value, nvr, "value[]")?), Kind::Real, check_real, M::set_reals);
+    /// fmi2SetInteger: inside min/max, settable in this state; all or nothing.
+    fn set_integer(vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) = SetInteger |i, call|
+        i.set_scalars(call, M::info().variables, (slice(vr, nvr, "vr[]")?, slice(value, nvr, "value[]")?), Kind::Integer, |v, x| v.check_range(f64::from(x)), M::set_integers);
+    /// fmi2SetBoolean (any non-zero value is true, as in C); all or nothing.
+    fn set_boolean(vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Boolean) = SetBoolean |i, call|
+        i.set_scalars(call, M::info().variables, (slice(vr, nvr, "vr[]")?, slice(value, nvr, "value[]")?), Kind::Boolean, |_, _| Ok(()), set_booleans);
+    /// fmi2GetString: this FMU has no String variables, so every reference is refused.
+    fn get_string(vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) = GetString |_i, _call| {
+        slice_mut(value, nvr, "value[]")?;
+        no_string_variables::<M>(slice(vr, nvr, "vr[]")?)
+    };
+    /// fmi2SetString: as [`get_string`].
+    fn set_string(vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) = SetString |_i, _call| {
+        slice(value, nvr, "value[]")?;
+        no_string_variables::<M>(slice(vr, nvr, "vr[]")?)
     };
 }
-
-lifecycle!(/// fmi2EnterInitializationMode.
-    enter_initialization_mode, EnterInitializationMode, |i, _call| i.enter_initialization_mode());
-lifecycle!(/// fmi2ExitInitializationMode.
-    exit_initialization_mode, ExitInitializationMode, |i, call| i.exit_initialization_mode(call));
-lifecycle!(/// fmi2Terminate.
-    terminate, Terminate, |i, call| i.terminate(call));
-lifecycle!(/// fmi2Reset.
-    reset, Reset, |i, call| i.reset(call));
-
-// ---------------------------------------------------------------------------------------------
-// Values
-
-/// fmi2Get*: the host's arrays as slices, then `get`.
-///
-/// # Safety
-/// As [`with_instance`]; `vr` and `value` point to `nvr` elements (or `nvr` is 0).
-unsafe fn get_values<M: FmuModel, T>(
-    c: fmi2Component,
-    call: Call,
-    (vr, nvr, value): (*const fmi2ValueReference, usize, *mut T),
-    get: impl FnOnce(&mut Instance<M>, &[fmi2ValueReference], &mut [T]) -> Result<Status, Fault>,
-) -> fmi2Status {
-    // SAFETY: as the caller guarantees.
-    unsafe {
-        with_instance::<M>(c, call, |instance| {
-            let vrs = slice(vr, nvr, "vr[]")?;
-            let values = slice_mut(value, nvr, "value[]")?;
-            get(instance, vrs, values)
-        })
-    }
-}
-
-/// fmi2Set*: the host's arrays as slices, logged (category logCalls), then `set`.
-///
-/// # Safety
-/// As [`get_values`].
-unsafe fn set_values<M: FmuModel, T: std::fmt::Debug>(
-    c: fmi2Component,
-    call: Call,
-    (vr, nvr, value): (*const fmi2ValueReference, usize, *const T),
-    set: impl FnOnce(&mut Instance<M>, &[fmi2ValueReference], &[T]) -> Result<Status, Fault>,
-) -> fmi2Status {
-    // SAFETY: as the caller guarantees.
-    unsafe {
-        with_instance::<M>(c, call, |instance| {
-            let vrs = slice(vr, nvr, "vr[]")?;
-            let values = slice(value, nvr, "value[]")?;
-            instance.log_call(call, || format!("vr={vrs:?}, value={values:?}"));
-            set(instance, vrs, values)
-        })
-    }
-}
-
-/// One fmi2Get* or fmi2Set* function: through `get_values` or `set_values` into the instance,
-/// with the model's table (`M::info()`) and the variable type.
-macro_rules! values {
-    ($(#[$doc:meta])* $name:ident, $call:ident, $pointer:ty, $through:ident, $access:expr) => {
-        $(#[$doc])*
-        ///
-        /// # Safety
-        /// See the module documentation.
-        pub unsafe fn $name<M: FmuModel>(
-            c: fmi2Component,
-            vr: *const fmi2ValueReference,
-            nvr: usize,
-            value: $pointer,
-        ) -> fmi2Status {
-            // SAFETY: as the caller guarantees.
-            unsafe { $through(c, Call::$call, (vr, nvr, value), $access) }
-        }
-    };
-}
-
-values!(/// fmi2GetReal.
-    get_real, GetReal, *mut fmi2Real, get_values,
-    |i: &mut Instance<M>, vrs, values| i.get_scalars(M::info().variables, vrs, values, Kind::Real, M::get_real));
-values!(/// fmi2GetInteger.
-    get_integer, GetInteger, *mut fmi2Integer, get_values,
-    |i: &mut Instance<M>, vrs, values| i.get_scalars(M::info().variables, vrs, values, Kind::Integer, M::get_integer));
-values!(/// fmi2GetBoolean (fmi2True = 1, fmi2False = 0).
-    get_boolean, GetBoolean, *mut fmi2Boolean, get_values,
-    |i: &mut Instance<M>, vrs, values| i.get_scalars(M::info().variables, vrs, values, Kind::Boolean, |m, vr| m.get_boolean(vr).map(i32::from)));
-values!(/// fmi2SetReal: finite, inside min/max, settable in this state; all or nothing.
-    set_real, SetReal, *const fmi2Real, set_values,
-    |i: &mut Instance<M>, vrs, values| i.set_scalars(M::info().variables, (vrs, values), Kind::Real, check_real, M::set_reals));
-values!(/// fmi2SetInteger: inside min/max, settable in this state; all or nothing.
-    set_integer, SetInteger, *const fmi2Integer, set_values,
-    |i: &mut Instance<M>, vrs, values| i.set_scalars(M::info().variables, (vrs, values), Kind::Integer, |v, x| v.check_range(f64::from(x)), M::set_integers));
-values!(/// fmi2SetBoolean (any non-zero value is true, as in C); all or nothing.
-    set_boolean, SetBoolean, *const fmi2Boolean, set_values,
-    |i: &mut Instance<M>, vrs, values| i.set_scalars(M::info().variables, (vrs, values), Kind::Boolean, |_, _| Ok(()), set_booleans));
 
 /// fmi2SetReal's check of each value: finite and inside min/max.
-fn check_real(v: &'static crate::Variable, x: f64) -> Result<(), Fault> {
+fn check_real(v: &'static Variable, x: f64) -> Result<(), Fault> {
     #[cfg(feature = "panic-test")]
     if x == crate::PANIC_TEST_VALUE {
         panic!(
@@ -386,7 +192,7 @@ fn set_booleans<M: FmuModel>(
     model: &mut M,
     vrs: &[fmi2ValueReference],
     values: &[fmi2Boolean],
-) -> Result<(), fmu_core::ModelFault> {
+) -> Result<(), ModelFault> {
     let booleans: Vec<bool> = values.iter().map(|x| *x != 0).collect();
     model.set_booleans(vrs, &booleans)
 }
@@ -399,45 +205,5 @@ fn no_string_variables<M: FmuModel>(vrs: &[fmi2ValueReference]) -> Result<Status
             .lookup(*v, Kind::String)
             .err()
             .unwrap_or(Fault::Unsupported("String variables"))),
-    }
-}
-
-/// fmi2GetString: this FMU has no String variables, so every reference is refused.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn get_string<M: FmuModel>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *mut fmi2String,
-) -> fmi2Status {
-    // SAFETY: as the caller guarantees.
-    unsafe {
-        with_instance::<M>(c, Call::GetString, |_| {
-            let vrs = slice(vr, nvr, "vr[]")?;
-            slice_mut(value, nvr, "value[]")?;
-            no_string_variables::<M>(vrs)
-        })
-    }
-}
-
-/// fmi2SetString: as [`get_string`].
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn set_string<M: FmuModel>(
-    c: fmi2Component,
-    vr: *const fmi2ValueReference,
-    nvr: usize,
-    value: *const fmi2String,
-) -> fmi2Status {
-    // SAFETY: as the caller guarantees.
-    unsafe {
-        with_instance::<M>(c, Call::SetString, |_| {
-            let vrs = slice(vr, nvr, "vr[]")?;
-            slice(value, nvr, "value[]")?;
-            no_string_variables::<M>(vrs)
-        })
     }
 }

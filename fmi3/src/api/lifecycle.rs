@@ -3,68 +3,38 @@
 
 use std::ptr;
 
-use super::{instance_mut, out, slice, string, with_instance};
-use fmu_core::categories::{LOG_EVENTS, LOG_STATUS_ERROR};
+use fmu_core::categories::LOG_STATUS_ERROR;
+use fmu_core::instance::check_identity;
+use fmu_core::logging::LogSink;
 use fmu_core::panic::guard;
 use fmu_core::{Fault, Status};
 
-use crate::instance::{Fmi3Instance, Instance};
-use crate::logging::{send, HostLogger, Logger};
+use super::ffi::{api, out, string, strings, with_instance};
+use super::Logger;
+use crate::instance::{Fmi3, Fmi3Instance, Instance};
 use crate::machine::Call;
 use crate::model::Fmi3Model;
 use crate::types::*;
+
+use super::HostLogger;
 
 /// fmi3GetVersion: "3.0".
 pub fn get_version() -> *const std::ffi::c_char {
     guard(|_| VERSION.as_ptr(), || VERSION.as_ptr())
 }
 
-/// fmi3SetDebugLogging.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn set_debug_logging<M: Fmi3Model>(
-    c: fmi3Instance,
-    logging_on: fmi3Boolean,
-    n_categories: usize,
-    categories: *const fmi3String,
-) -> fmi3Status {
-    // SAFETY: as the caller guarantees.
-    unsafe {
-        with_instance::<M>(c, Call::SetDebugLogging, |instance| {
-            let pointers = slice(categories, n_categories, "categories[]")?;
-            let mut names = Vec::with_capacity(pointers.len());
-            for p in pointers {
-                // SAFETY: each entry is NULL or a NUL-terminated string.
-                match string(*p) {
-                    Some(name) => names.push(name),
-                    None => {
-                        return Err(Fault::NullArgument {
-                            argument: "categories[i]",
-                        })
-                    }
-                }
-            }
-            let names: Vec<&str> = names.iter().map(String::as_str).collect();
-            Ok(instance.set_debug_logging(Call::SetDebugLogging, logging_on != 0, &names))
-        })
-    }
-}
-
 /// Logs why an instantiation function returned NULL.
 fn refuse_instantiation(
-    log_message: fmi3LogMessageCallback,
-    environment: fmi3InstanceEnvironment,
+    sink: &HostLogger,
     function: &str,
     name: &str,
     message: &str,
 ) -> fmi3Instance {
-    send(
-        log_message,
-        environment,
-        fmi3Status::fmi3Error,
+    sink.send(
+        name,
+        Status::Error,
         LOG_STATUS_ERROR,
-        &format!("[{name}] {function}: {message}"),
+        &format!("{function}: {message}"),
     );
     ptr::null_mut()
 }
@@ -90,11 +60,15 @@ pub unsafe fn instantiate_co_simulation<M: Fmi3Model>(
     _intermediate_update: fmi3IntermediateUpdateCallback,
 ) -> fmi3Instance {
     const FUNCTION: &str = "fmi3InstantiateCoSimulation";
+    let sink = HostLogger {
+        callback: log_message,
+        environment: instance_environment,
+    };
     // SAFETY: NULL or a NUL-terminated string.
     let name = unsafe { string(instance_name) }.unwrap_or_default();
-    let refuse = |message: String| {
-        refuse_instantiation(log_message, instance_environment, FUNCTION, &name, &message)
-    };
+    // SAFETY: NULL or a NUL-terminated string.
+    let token = unsafe { string(instantiation_token) };
+    let refuse = |message: String| refuse_instantiation(&sink, FUNCTION, &name, &message);
     guard(
         |message| refuse(format!("internal error (panic): {message}")),
         || {
@@ -102,15 +76,8 @@ pub unsafe fn instantiate_co_simulation<M: Fmi3Model>(
                 return refuse("instanceName must be a non-empty string".into());
             }
             let ours = M::info3().instantiation_token;
-            // SAFETY: NULL or a NUL-terminated string.
-            match unsafe { string(instantiation_token) } {
-                None => return refuse("instantiationToken must not be NULL".into()),
-                Some(t) if t != ours => {
-                    return refuse(format!(
-                        "instantiationToken {t} is not this FMU's {ours}: modelDescription.xml and the binary come from different builds"
-                    ))
-                }
-                Some(_) => {}
+            if let Err(why) = check_identity::<Fmi3>("instantiationToken", token.as_deref(), ours) {
+                return refuse(why);
             }
             if event_mode_used != 0 {
                 return refuse(
@@ -123,20 +90,9 @@ pub unsafe fn instantiate_co_simulation<M: Fmi3Model>(
                     "nRequiredIntermediateVariables = {n_required_intermediate_variables}, but no variable of this FMU has intermediateUpdate = true"
                 ));
             }
-            let sink = HostLogger {
-                callback: log_message,
-                environment: instance_environment,
-            };
             let logger = Logger::new(sink, &name, logging_on != 0);
-            let instance = Box::new(Instance::<M>::new(logger));
-            instance.logger.log(
-                Status::Ok,
-                LOG_EVENTS,
-                &format!(
-                    "{FUNCTION}: instance {name:?} of {} (instantiationToken {ours})",
-                    M::info3().identifier
-                ),
-            );
+            let instance =
+                Instance::<M>::instantiated(FUNCTION, logger, M::info3().identifier, ours);
             Box::into_raw(instance).cast()
         },
     )
@@ -152,19 +108,16 @@ pub unsafe fn instantiate_other(
     instance_environment: fmi3InstanceEnvironment,
     log_message: fmi3LogMessageCallback,
 ) -> fmi3Instance {
+    let sink = HostLogger {
+        callback: log_message,
+        environment: instance_environment,
+    };
     // SAFETY: as the caller guarantees.
     let name = unsafe { string(instance_name) }.unwrap_or_default();
+    let why = "this FMU implements Co-Simulation only (modelDescription.xml has only a <CoSimulation> element)";
     guard(
         |_| ptr::null_mut(),
-        || {
-            refuse_instantiation(
-                log_message,
-                instance_environment,
-                function,
-                &name,
-                "this FMU implements Co-Simulation only (modelDescription.xml has only a <CoSimulation> element)",
-            )
-        },
+        || refuse_instantiation(&sink, function, &name, why),
     )
 }
 
@@ -173,74 +126,54 @@ pub unsafe fn instantiate_other(
 /// # Safety
 /// See the module documentation.
 pub unsafe fn free_instance<M: Fmi3Model>(c: fmi3Instance) {
+    // SAFETY: as the caller guarantees.
     guard(
         |_| (),
-        || {
-            // SAFETY: as the caller guarantees.
-            if let Some(instance) = unsafe { instance_mut::<M>(c) } {
-                let freed = "fmi3FreeInstance: instance freed";
-                instance.logger.log(Status::Ok, LOG_EVENTS, freed);
-                instance.clear_magic();
-                // SAFETY: allocated by Box::into_raw in instantiate_co_simulation; the host gives
-                // up the pointer.
-                drop(unsafe { Box::from_raw(c.cast::<Instance<M>>()) });
-            }
-        },
+        || unsafe { super::ffi::free_instance::<M>(c, Call::FreeInstance) },
     )
 }
 
-/// fmi3EnterInitializationMode.
-///
-/// # Safety
-/// See the module documentation.
-pub unsafe fn enter_initialization_mode<M: Fmi3Model>(
-    c: fmi3Instance,
-    tolerance_defined: fmi3Boolean,
-    tolerance: fmi3Float64,
-    start_time: fmi3Float64,
-    stop_time_defined: fmi3Boolean,
-    stop_time: fmi3Float64,
-) -> fmi3Status {
-    // SAFETY: as the caller guarantees.
-    unsafe {
-        with_instance::<M>(c, Call::EnterInitializationMode, |instance| {
-            instance.log_call(Call::EnterInitializationMode, || {
-                format!("toleranceDefined={tolerance_defined}, tolerance={tolerance}, startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time}")
-            });
-            instance.enter_initialization(
-                (tolerance_defined != 0).then_some(tolerance),
-                start_time,
-                (stop_time_defined != 0).then_some(stop_time),
-            )
-        })
-    }
-}
+api! {
+    /// fmi3SetDebugLogging.
+    fn set_debug_logging(logging_on: fmi3Boolean, n_categories: usize, categories: *const fmi3String) = SetDebugLogging |i, call| {
+        let names = strings(categories, n_categories, "categories[]")?;
+        let names: Vec<&str> = names.iter().map(String::as_str).collect();
+        Ok(i.set_debug_logging(call, logging_on != 0, &names))
+    };
+    /// fmi3EnterInitializationMode.
+    fn enter_initialization_mode(tolerance_defined: fmi3Boolean, tolerance: fmi3Float64, start_time: fmi3Float64, stop_time_defined: fmi3Boolean, stop_time: fmi3Float64) = EnterInitializationMode |i, call| {
+        i.log_call(call, || format!("toleranceDefined={tolerance_defined}, tolerance={tolerance}, startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time}"));
+        i.enter_initialization((tolerance_defined != 0).then_some(tolerance), start_time, (stop_time_defined != 0).then_some(stop_time))
+    };
+    /// fmi3ExitInitializationMode.
+    fn exit_initialization_mode() = ExitInitializationMode |i, call| i.exit_initialization_mode(call);
+    /// fmi3Terminate.
+    fn terminate() = Terminate |i, call| i.terminate(call);
+    /// fmi3Reset.
+    fn reset() = Reset |i, call| i.reset(call);
+    /// fmi3EnterConfigurationMode (Instantiated only: there is no tunable structural parameter).
+    fn enter_configuration_mode() = EnterConfigurationMode |i, _call| i.enter_configuration_mode();
+    /// fmi3ExitConfigurationMode.
+    fn exit_configuration_mode() = ExitConfigurationMode |i, _call| i.exit_configuration_mode();
 
-/// A function whose only argument is the instance: `body` of the instance `i` and the call.
-macro_rules! lifecycle {
-    ($(#[$doc:meta])* $name:ident, $call:ident, |$i:ident, $c:ident| $body:expr) => {
-        $(#[$doc])*
-        ///
-        /// # Safety
-        /// See the module documentation.
-        pub unsafe fn $name<M: Fmi3Model>(c: fmi3Instance) -> fmi3Status {
-            let $c = Call::$call;
-            // SAFETY: as the caller guarantees.
-            unsafe { with_instance::<M>(c, $c, |$i| $body) }
-        }
+    /// fmi3DoStep: never an event (eventHandlingNeeded = false) nor an early return; after a step
+    /// the model could not complete, fmi3Discard with terminateSimulation = true and the time
+    /// reached.
+    #[allow(clippy::too_many_arguments)] // the standard's signature
+    fn do_step(current_communication_point: fmi3Float64, communication_step_size: fmi3Float64, _no_set_fmu_state_prior_to_current_point: fmi3Boolean, event_handling_needed: *mut fmi3Boolean, terminate_simulation: *mut fmi3Boolean, early_return: *mut fmi3Boolean, last_successful_time: *mut fmi3Float64) = DoStep |i, call| {
+        let event_handling_needed = out(event_handling_needed, "eventHandlingNeeded")?;
+        let terminate_simulation = out(terminate_simulation, "terminateSimulation")?;
+        let early_return = out(early_return, "earlyReturn")?;
+        let last_successful_time = out(last_successful_time, "lastSuccessfulTime")?;
+        i.log_call(call, || format!("currentCommunicationPoint={current_communication_point}, communicationStepSize={communication_step_size}"));
+        let report = i.step(current_communication_point, communication_step_size)?;
+        *event_handling_needed = fmi3False;
+        *early_return = fmi3False;
+        *terminate_simulation = if report.terminate { fmi3True } else { fmi3False };
+        *last_successful_time = report.last_successful_time;
+        Ok(report.status)
     };
 }
-
-lifecycle!(/// fmi3ExitInitializationMode.
-    exit_initialization_mode, ExitInitializationMode, |i, call| i.exit_initialization_mode(call));
-lifecycle!(/// fmi3Terminate.
-    terminate, Terminate, |i, call| i.terminate(call));
-lifecycle!(/// fmi3Reset.
-    reset, Reset, |i, call| i.reset(call));
-lifecycle!(/// fmi3EnterConfigurationMode (Instantiated only: there is no tunable structural parameter).
-    enter_configuration_mode, EnterConfigurationMode, |i, _call| i.enter_configuration_mode());
-lifecycle!(/// fmi3ExitConfigurationMode.
-    exit_configuration_mode, ExitConfigurationMode, |i, _call| i.exit_configuration_mode());
 
 /// A function this FMU does not provide in any state (Event Mode, clocks, Model Exchange,
 /// Scheduled Execution): fmi3Error, with the reason logged, through the state machine.
@@ -263,47 +196,4 @@ pub unsafe fn unsupported<M: Fmi3Model>(
 ) -> fmi3Status {
     // SAFETY: as the caller guarantees.
     unsafe { with_instance::<M>(c, call, |_| Err(Fault::Unsupported(reason))) }
-}
-
-// ---------------------------------------------------------------------------------------------
-// Stepping
-
-/// fmi3DoStep: never an event (eventHandlingNeeded = false) nor an early return; after a step the
-/// model could not complete, fmi3Discard with terminateSimulation = true and the time reached.
-///
-/// # Safety
-/// See the module documentation.
-#[allow(clippy::too_many_arguments)] // the standard's signature
-pub unsafe fn do_step<M: Fmi3Model>(
-    c: fmi3Instance,
-    current_communication_point: fmi3Float64,
-    communication_step_size: fmi3Float64,
-    _no_set_fmu_state_prior_to_current_point: fmi3Boolean,
-    event_handling_needed: *mut fmi3Boolean,
-    terminate_simulation: *mut fmi3Boolean,
-    early_return: *mut fmi3Boolean,
-    last_successful_time: *mut fmi3Float64,
-) -> fmi3Status {
-    // SAFETY: as the caller guarantees.
-    unsafe {
-        with_instance::<M>(c, Call::DoStep, |instance| {
-            let event_handling_needed = out(event_handling_needed, "eventHandlingNeeded")?;
-            let terminate_simulation = out(terminate_simulation, "terminateSimulation")?;
-            let early_return = out(early_return, "earlyReturn")?;
-            let last_successful_time = out(last_successful_time, "lastSuccessfulTime")?;
-            instance.log_call(Call::DoStep, || {
-                format!("currentCommunicationPoint={current_communication_point}, communicationStepSize={communication_step_size}")
-            });
-            let report = instance.step(current_communication_point, communication_step_size)?;
-            *event_handling_needed = fmi3False;
-            *early_return = fmi3False;
-            *terminate_simulation = if report.terminate {
-                fmi3True
-            } else {
-                fmi3False
-            };
-            *last_successful_time = report.last_successful_time;
-            Ok(report.status)
-        })
-    }
 }

@@ -6,7 +6,7 @@
 
 use fmu_core::{Fault, Status};
 
-use crate::logging::HostLogger;
+use crate::api::HostLogger;
 use crate::machine::{Call, MachineState};
 use crate::model::Fmi3Model;
 use crate::variable::{Causality, Variable};
@@ -43,6 +43,12 @@ impl fmu_core::instance::Version for Fmi3 {
     const RECOVER: &'static str = "fmi3Terminate, fmi3SetFMUState or fmi3Reset";
     const N_VALUES: &'static str = "nValues";
     const SETUP_EXPERIMENT: Call = Call::EnterInitializationMode;
+    const VALUES: &'static str = "values";
+
+    const STATE_TAG: u64 = crate::state::STATE_MAGIC;
+    const STATE_MAGIC: [u8; 8] = crate::state::MAGIC;
+    const IDENTITY: &'static str = "instantiationToken";
+    const NEVER_SAVED: Option<MachineState> = None;
 
     fn check_settable(variable: &'static Variable, state: MachineState) -> Result<(), Fault> {
         variable.check_settable(state)

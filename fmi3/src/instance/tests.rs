@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 use fmu_core::{Experiment, FmuModel, ModelFault, StepFailure};
 
 use super::*;
-use crate::logging::Logger;
+use crate::api::{HostLogger, Logger};
 use crate::variable::{Kind, ModelInfo, Variability, Variable};
 
 const SIZE: u32 = 1;
@@ -152,6 +152,7 @@ fn initialized() -> Instance<Fake> {
 fn an_incomplete_step_is_a_discard_that_asks_to_terminate() {
     let mut i = initialized();
     i.set_scalars(
+        Call::Set("Float64"),
         &VARIABLES,
         (&[FAIL_AT], &[0.25]),
         Kind::Float64,
@@ -184,6 +185,7 @@ fn array_sizes_follow_the_structural_parameter() {
     let mut i = new_instance();
     assert!(
         i.set_scalars(
+            Call::Set("UInt64"),
             &VARIABLES,
             (&[SIZE], &[3]),
             Kind::UInt64,
@@ -196,6 +198,7 @@ fn array_sizes_follow_the_structural_parameter() {
     i.enter_configuration_mode().unwrap();
     assert!(matches!(
         i.set_scalars(
+            Call::Set("UInt64"),
             &VARIABLES,
             (&[SIZE], &[5]),
             Kind::UInt64,
@@ -205,6 +208,7 @@ fn array_sizes_follow_the_structural_parameter() {
         Err(Fault::OutOfRange { .. })
     ));
     i.set_scalars(
+        Call::Set("UInt64"),
         &VARIABLES,
         (&[SIZE], &[3]),
         Kind::UInt64,

@@ -1,0 +1,286 @@
+//! Everything of the FMI 3.0 glue that touches what a host passes: its pointers turned into
+//! references after the shared checks of [`fmu_core::host`], the instance and FMU-state handles,
+//! the host's logger callback, and the guard every function runs in ([`with_instance`], and the
+//! `api!` macro that writes each function around it).
+
+use std::ffi::CStr;
+use std::ptr;
+
+use fmu_core::categories::LogCategory;
+use fmu_core::host::{check_array, check_pointer};
+use fmu_core::logging::{c_string, LogSink};
+use fmu_core::machine::Function;
+use fmu_core::panic::guard;
+use fmu_core::{Fault, Status};
+
+use crate::instance::{Core, Instance, INSTANCE_MAGIC};
+use crate::machine::Call;
+use crate::model::Fmi3Model;
+use crate::state::{SavedState, STATE_MAGIC};
+use crate::types::*;
+
+/// Writes FMI functions from a table: `fn name(arguments) = Call |instance, call| body;` becomes
+/// `pub unsafe fn name<M: Fmi3Model>(c: fmi3Instance, arguments) -> fmi3Status`, which runs
+/// `body` for the instance behind `c` inside [`with_instance`] (the panic guard, then the state
+/// machine's check of `Call`).
+macro_rules! api {
+    ($($(#[$attr:meta])* fn $name:ident($($arg:ident: $t:ty),*) = $call:ident $(($type_name:literal))? |$i:ident, $c:ident| $body:expr;)*) => {$(
+        $(#[$attr])*
+        ///
+        /// # Safety
+        /// See the module documentation.
+        pub unsafe fn $name<M: $crate::model::Fmi3Model>(c: $crate::types::fmi3Instance, $($arg: $t),*) -> $crate::types::fmi3Status {
+            let $c = $crate::machine::Call::$call$(($type_name))?;
+            // SAFETY: as the caller guarantees.
+            unsafe { $crate::api::ffi::with_instance::<M>(c, $c, |$i| $body) }
+        }
+    )*};
+}
+pub(crate) use api;
+
+/// Runs `body` for the instance behind `c` inside the panic guard, after the state-machine check.
+/// A fault or a panic is logged with the function's name, puts the instance into Terminated and
+/// returns fmi3Error. A NULL or foreign `c` returns fmi3Error (there is no logger to tell).
+///
+/// # Safety
+/// As [`instance_mut`].
+pub unsafe fn with_instance<M: Fmi3Model>(
+    c: fmi3Instance,
+    call: Call,
+    body: impl FnOnce(&mut Instance<M>) -> Result<Status, Fault>,
+) -> fmi3Status {
+    guard(
+        |message| {
+            // SAFETY: as the caller guarantees; the borrow of the panicked body has ended.
+            if let Some(instance) = unsafe { instance_mut::<M>(c) } {
+                instance.fail(call, &Fault::Panic(message));
+            }
+            fmi3Status::fmi3Error
+        },
+        || {
+            // SAFETY: as the caller guarantees.
+            let Some(instance) = (unsafe { instance_mut::<M>(c) }) else {
+                return fmi3Status::fmi3Error;
+            };
+            match instance.check_state(call).and_then(|()| body(instance)) {
+                Ok(status) => status.into(),
+                Err(fault) => {
+                    instance.fail(call, &fault);
+                    fault.status().into()
+                }
+            }
+        },
+    )
+}
+
+/// The value behind `p` if it starts with the tag `tag` (`repr(C)`, tag first): NULL,
+/// misaligned and untagged pointers are refused without reading past the tag.
+///
+/// # Safety
+/// `p` is NULL or points to memory that may be read as a `T`.
+unsafe fn tagged<'a, T>(p: *mut T, tag: u64) -> Option<&'a mut T> {
+    if p.is_null() || !p.is_aligned() {
+        return None;
+    }
+    // SAFETY: non-NULL and aligned; only the leading tag is read before a reference is taken.
+    (unsafe { p.cast::<u64>().read() } == tag).then(|| unsafe { &mut *p })
+}
+
+/// The instance behind `c`, if it is one of this model's.
+///
+/// # Safety
+/// `c` is NULL or points to memory that may be read as an `Instance<M>`.
+pub(super) unsafe fn instance_mut<'a, M: Fmi3Model>(
+    c: fmi3Instance,
+) -> Option<&'a mut Instance<M>> {
+    // SAFETY: as the caller guarantees.
+    unsafe { tagged(c.cast::<Instance<M>>(), INSTANCE_MAGIC) }.filter(|i| i.magic_ok())
+}
+
+/// A host array of `n` elements; `n == 0` is an empty slice whatever the pointer.
+///
+/// # Safety
+/// If `n > 0` and `p` is not NULL, `p` points to `n` readable elements.
+pub(super) unsafe fn slice<'a, T>(
+    p: *const T,
+    n: usize,
+    argument: &'static str,
+) -> Result<&'a [T], Fault> {
+    if n == 0 {
+        return Ok(&[]);
+    }
+    check_array(p, n, argument)?;
+    // SAFETY: checked non-NULL, aligned and of a representable size; the caller vouches for n.
+    Ok(unsafe { std::slice::from_raw_parts(p, n) })
+}
+
+/// As [`slice`], writable.
+///
+/// # Safety
+/// If `n > 0` and `p` is not NULL, `p` points to `n` writable elements.
+pub(super) unsafe fn slice_mut<'a, T>(
+    p: *mut T,
+    n: usize,
+    argument: &'static str,
+) -> Result<&'a mut [T], Fault> {
+    if n == 0 {
+        return Ok(&mut []);
+    }
+    check_array(p, n, argument)?;
+    // SAFETY: as in `slice`.
+    Ok(unsafe { std::slice::from_raw_parts_mut(p, n) })
+}
+
+/// A writable out-parameter.
+///
+/// # Safety
+/// `p` is NULL or points to a writable `T` that outlives `'a` and is not otherwise borrowed.
+pub(super) unsafe fn out<'a, T>(p: *mut T, argument: &'static str) -> Result<&'a mut T, Fault> {
+    check_pointer(p, argument, "is not aligned for its type")?;
+    // SAFETY: non-NULL and aligned; the caller vouches for the rest.
+    Ok(unsafe { &mut *p })
+}
+
+/// A host string, `None` for NULL.
+///
+/// # Safety
+/// `s` is NULL or a NUL-terminated string.
+pub(super) unsafe fn string(s: fmi3String) -> Option<String> {
+    // SAFETY: as the caller guarantees.
+    (!s.is_null()).then(|| unsafe { CStr::from_ptr(s) }.to_string_lossy().into_owned())
+}
+
+/// The host's strings, each refused if NULL.
+///
+/// # Safety
+/// `p` points to `n` pointers that are NULL or NUL-terminated strings (or `n` is 0).
+pub(super) unsafe fn strings(
+    p: *const fmi3String,
+    n: usize,
+    argument: &'static str,
+) -> Result<Vec<String>, Fault> {
+    // SAFETY: as the caller guarantees.
+    let pointers = unsafe { slice(p, n, argument) }?;
+    // SAFETY: as the caller guarantees.
+    let strings = pointers.iter().map(|s| unsafe { string(*s) });
+    strings.collect::<Option<_>>().ok_or(Fault::NullArgument {
+        argument: "categories[i]",
+    })
+}
+
+/// The saved state behind `state`, if it is one of this model's.
+///
+/// # Safety
+/// `state` is NULL or an fmi3FMUState of this FMU that was not freed.
+pub(super) unsafe fn saved<'a, M: Fmi3Model>(
+    state: fmi3FMUState,
+    argument: &'static str,
+) -> Result<&'a mut SavedState<M>, Fault> {
+    let p = state.cast::<SavedState<M>>();
+    check_pointer(
+        p,
+        argument,
+        "is not an FMU state of this FMU (or was freed)",
+    )?;
+    // SAFETY: non-NULL and aligned; as the caller guarantees.
+    unsafe { tagged(p, STATE_MAGIC) }
+        .filter(|s| s.is_ours(M::info3().instantiation_token))
+        .ok_or_else(|| {
+            Fault::invalid(
+                argument,
+                format!("{p:p}"),
+                "is not an FMU state of this FMU (or was freed)",
+            )
+        })
+}
+
+/// Keeps `core` in the FMU state `*state`: a new one when it is NULL, else overwritten in place.
+///
+/// # Safety
+/// `state` is NULL or points to a writable fmi3FMUState that is NULL or one of this FMU's.
+pub(super) unsafe fn keep<M: Fmi3Model>(
+    state: *mut fmi3FMUState,
+    core: Core<M>,
+) -> Result<Status, Fault> {
+    // SAFETY: as the caller guarantees.
+    let slot = unsafe { out(state, "FMUState") }?;
+    if slot.is_null() {
+        *slot = Box::into_raw(Box::new(SavedState::<M>::new(
+            M::info3().instantiation_token,
+            core,
+        )))
+        .cast();
+    } else {
+        // SAFETY: as the caller guarantees.
+        unsafe { saved::<M>(*slot, "*FMUState") }?.core = core;
+    }
+    Ok(Status::Ok)
+}
+
+/// Frees the FMU state `*state` and sets it to NULL; NULL is ignored.
+///
+/// # Safety
+/// As [`keep`].
+pub(super) unsafe fn free_state<M: Fmi3Model>(state: *mut fmi3FMUState) -> Result<Status, Fault> {
+    // SAFETY: as the caller guarantees.
+    let slot = unsafe { out(state, "FMUState") }?;
+    if !slot.is_null() {
+        // SAFETY: as the caller guarantees.
+        unsafe { saved::<M>(*slot, "*FMUState") }?.clear_magic();
+        // NULL first: a panic in the model's Drop still frees the memory while unwinding.
+        let p = std::mem::replace(slot, ptr::null_mut());
+        // SAFETY: allocated by Box::into_raw in `keep`, tag checked just now; the host gives up
+        // the pointer.
+        drop(unsafe { Box::from_raw(p.cast::<SavedState<M>>()) });
+    }
+    Ok(Status::Ok)
+}
+
+/// Frees the instance behind `c` (NULL and foreign pointers are ignored).
+///
+/// # Safety
+/// As [`instance_mut`]; the host gives up `c`.
+pub(super) unsafe fn free_instance<M: Fmi3Model>(c: fmi3Instance, call: Call) {
+    // SAFETY: as the caller guarantees.
+    if let Some(instance) = unsafe { instance_mut::<M>(c) } {
+        let freed = format!("{}: instance freed", call.name());
+        instance
+            .logger
+            .log(Status::Ok, fmu_core::categories::LOG_EVENTS, &freed);
+        instance.clear_magic();
+        // SAFETY: allocated by Box::into_raw at instantiation, tag checked just now.
+        drop(unsafe { Box::from_raw(c.cast::<Instance<M>>()) });
+    }
+}
+
+/// The host's fmi3LogMessageCallback and its instanceEnvironment.
+#[derive(Clone, Copy, Debug)]
+pub struct HostLogger {
+    pub callback: fmi3LogMessageCallback,
+    pub environment: fmi3InstanceEnvironment,
+}
+
+// The environment pointer is opaque to the FMU and only handed back to the host's callback; the
+// host owns its thread-safety (one instance is never called from two threads at once).
+unsafe impl Send for HostLogger {}
+
+impl LogSink for HostLogger {
+    /// Calls the host's logger, if there is one. FMI 3.0 passes the message as plain text (no
+    /// format string, so a `%` in a value cannot be misread); the callback has no instance-name
+    /// argument, so the name leads the message.
+    fn send(&self, instance_name: &str, status: Status, category: LogCategory, message: &str) {
+        let Some(logger) = self.callback else { return };
+        let category = c_string(category.name);
+        let message = c_string(&format!("[{instance_name}] {message}"));
+        // SAFETY: the host gave this function pointer for exactly this signature; both strings
+        // are valid and NUL-terminated and outlive the call.
+        unsafe {
+            logger(
+                self.environment,
+                status.into(),
+                category.as_ptr(),
+                message.as_ptr(),
+            )
+        }
+    }
+}
