@@ -1,5 +1,6 @@
-//! documentation/index.html: the model's template with the shared style sheet, the default
-//! experiment, the version, the GUID, the log categories and the variable table filled in.
+//! documentation/index.html: the model's template with the shared style sheet, the heading (the
+//! FMU's name, description, FMI version, version and GUID), the default experiment, the log
+//! categories and the variable table filled in.
 
 use std::fmt::Write as _;
 
@@ -23,8 +24,10 @@ code, .eq { font-family: monospace; }\n\
 /// The header row of the variable table.
 const VARIABLE_TABLE_HEADER: &str = "<tr><th>#</th><th>name</th><th>vr</th><th>type</th><th>causality</th><th>variability</th><th>start</th><th>unit</th><th>display unit</th><th>range</th></tr>\n";
 
-/// The filled-in template; every placeholder must occur in it (`{{interface}}` on a line of its
-/// own: the log categories and the variable table).
+/// The filled-in template; every placeholder must occur in it: `{{style}}` in the head,
+/// `{{heading}}` at the top of the body (the template's text goes on with the paragraph of the
+/// FMI version and GUID), `{{default_experiment}}`, and `{{interface}}` on a line of its own (the
+/// log categories and the variable table).
 pub fn documentation_html(
     checked: &Checked,
     template: &str,
@@ -63,7 +66,12 @@ pub fn documentation_html(
             )
         })
         .collect();
-    let description = html_escape(&spec.model.description);
+    // What every FMU's page starts with.
+    let heading = format!(
+        "<h1>{}.fmu</h1>\n<p>{}.</p>\n<p>FMI 2.0 Co-Simulation, version {version}, GUID <code>{guid}</code>.",
+        html_escape(&spec.model.name),
+        html_escape(&spec.model.description)
+    );
     // The sections every FMU's page has: its log categories and its variable table.
     let interface = format!(
         "<h2>Log categories</h2>\n<ul>\n{categories}</ul>\n\n<h2>Variables</h2>\n<table>\n{VARIABLE_TABLE_HEADER}{rows}</table>\n"
@@ -72,10 +80,8 @@ pub fn documentation_html(
     for (key, value) in [
         ("{{style}}", STYLE),
         ("{{interface}}\n", interface.as_str()),
+        ("{{heading}}", heading.as_str()),
         ("{{default_experiment}}", experiment.as_str()),
-        ("{{version}}", version),
-        ("{{guid}}", guid),
-        ("{{model_description}}", description.as_str()),
     ] {
         if !html.contains(key) {
             return Err(SpecError::new(

@@ -2,8 +2,7 @@
 
 use super::*;
 
-const TEMPLATE: &str =
-    "{{style}} {{model_description}} {{version}} {{guid}} {{default_experiment}}\n{{interface}}\n";
+const TEMPLATE: &str = "{{style}} {{heading}} {{default_experiment}}\n{{interface}}\n";
 
 /// The `[model]` table of the specs here.
 const MODEL: &str = r#"
@@ -153,8 +152,13 @@ fn the_guid_is_the_hash_of_the_unguided_xml_and_follows_every_change() {
 
 #[test]
 fn the_documentation_fills_every_placeholder() {
-    let html = generate(&spec("")).unwrap().documentation;
+    let interface = generate(&spec("")).unwrap();
+    let html = &interface.documentation;
     assert!(!html.contains("{{"));
+    assert!(html.contains(&format!(
+        "<h1>m.fmu</h1>\n<p>a test model.</p>\n<p>FMI 2.0 Co-Simulation, version 1.2.3, GUID <code>{}</code>.",
+        interface.guid
+    )));
     assert!(html.contains("<code>length</code>"));
     assert!(html.contains("mm = 500.0 mm"));
     assert!(html.contains("(calculated)"));
