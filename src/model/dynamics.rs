@@ -39,6 +39,9 @@ pub struct BearingModel {
     pair_cos: [f64x2; MAX_BALLS / 2],
     /// The sines, as `pair_cos`.
     pair_sin: [f64x2; MAX_BALLS / 2],
+    /// Balls (2j, 2j + 1)'s nominal defect phase is Δ_1 minus this \[rad\]: NaN for a ball that
+    /// never meets the defect and past Z.
+    pair_phase_offset: [f64x2; MAX_BALLS / 2],
     /// 2π(i−1)/Z \[rad\].
     offset_angle: [f64; MAX_BALLS],
     /// Balls per radian, Z/2π \[1/rad\].
@@ -106,12 +109,24 @@ impl BearingModel {
         let pair = |values: &[f64; MAX_BALLS]| {
             std::array::from_fn(|j| f64x2::new([values[2 * j], values[2 * j + 1]]))
         };
+        // What ball i's nominal defect phase is Δ_1 minus (see `nominal_excitation`); NaN, so
+        // never inside the defect, for balls that never see it and past Z.
+        let mut phase_offset = [f64::NAN; MAX_BALLS];
+        for (i, offset) in phase_offset[..z].iter_mut().enumerate() {
+            *offset = match params.defect_location {
+                DefectLocation::InnerRace => offset_angle[i],
+                DefectLocation::OuterRace => offset_angle[(z - i) % z],
+                DefectLocation::Ball if i == 0 => 0.0,
+                DefectLocation::Ball => f64::NAN,
+            };
+        }
         let mut model = Self {
             params,
             stiffness,
             direction: std::array::from_fn(|i| f64x2::new([offset_cos[i], offset_sin[i]])),
             pair_cos: pair(&offset_cos),
             pair_sin: pair(&offset_sin),
+            pair_phase_offset: pair(&phase_offset),
             offset_angle,
             balls_per_radian: 1.0 / pitch,
             defect_candidates: 0,

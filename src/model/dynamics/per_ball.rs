@@ -4,8 +4,9 @@
 //! per-ball defect test.
 
 use nalgebra::Matrix2;
+use wide::f64x2;
 
-use super::{BearingModel, Orientation, Slip};
+use super::{BearingModel, Orientation, Slip, MAX_BALLS};
 use crate::model::params::DefectLocation;
 use std::f64::consts::TAU;
 
@@ -126,6 +127,9 @@ impl BearingModel {
 
     /// Everything the outputs report about the balls.
     pub fn contact_state(&self, o: &Orientation, slip: Slip, x: f64, y: f64) -> ContactState {
+        if slip.is_none() {
+            return self.nominal_contact_state(o, x, y);
+        }
         let k = self.stiffness;
         let mut out = ContactState::default();
         self.for_each_ball(o, slip, x, y, |c, s, overlap, h| {
@@ -138,6 +142,81 @@ impl BearingModel {
                 out.loaded_balls += 1;
             }
         });
+        out
+    }
+
+    /// [`Self::contact_state`] with every ball at its cage position, two balls at a time: each
+    /// lane does one ball's operations of `for_each_ball`, and the sums and extremes are taken
+    /// ball by ball in ball order, so the result is the same to the bit. A ball out of contact
+    /// (or past Z) adds a load of +0.0, which changes no sum, count or maximum.
+    fn nominal_contact_state(&self, o: &Orientation, x: f64, y: f64) -> ContactState {
+        let pairs = (self.params.ball_count as usize)
+            .div_ceil(2)
+            .min(MAX_BALLS / 2);
+        let phase = f64x2::splat(o.defect_delta);
+        // Ball i's phase Δ_i, reduced as in `nominal_excitation`.
+        let delta = |j: usize| {
+            let d = phase - self.pair_phase_offset[j];
+            d.simd_lt(f64x2::ZERO).select(d + f64x2::splat(TAU), d)
+        };
+        // The defect's sine is needed only with a ball inside, seldom; apart from the sums,
+        // whose registers a call inside their loop would spill.
+        let angle = f64x2::splat(self.defect.angle);
+        let any_inside = !self.defect.is_healthy()
+            && (0..pairs).any(|j| {
+                let d = delta(j);
+                (d.simd_ge(f64x2::ZERO) & d.simd_le(angle)).any()
+            });
+        if !any_inside {
+            return self.sum_ball_pairs(o, x, y, pairs, |_| f64x2::ZERO);
+        }
+        let mut excitation = [f64x2::ZERO; MAX_BALLS / 2];
+        for (j, h) in excitation[..pairs].iter_mut().enumerate() {
+            *h = f64x2::new(delta(j).to_array().map(|d| self.defect.excitation(d)));
+        }
+        let mut out = self.sum_ball_pairs(o, x, y, pairs, |j| excitation[j]);
+        for h in &excitation[..pairs] {
+            let [h0, h1] = h.to_array();
+            out.defect_excitation = out.defect_excitation.max(h0).max(h1);
+        }
+        out
+    }
+
+    /// The loads and their sums of [`Self::nominal_contact_state`], with H of balls (2j, 2j + 1)
+    /// from `excitation(j)`; `defect_excitation` is left at 0.
+    #[inline(always)]
+    fn sum_ball_pairs(
+        &self,
+        o: &Orientation,
+        x: f64,
+        y: f64,
+        pairs: usize,
+        excitation: impl Fn(usize) -> f64x2,
+    ) -> ContactState {
+        let (cb, sb) = (f64x2::splat(o.ball_cos), f64x2::splat(o.ball_sin));
+        let (x2, y2) = (f64x2::splat(x), f64x2::splat(y));
+        let clearance = f64x2::splat(self.params.radial_clearance);
+        let k = f64x2::splat(self.stiffness);
+        let mut out = ContactState::default();
+        let mut force = f64x2::ZERO;
+        for j in 0..pairs {
+            let (oc, os) = (self.pair_cos[j], self.pair_sin[j]);
+            let c = cb * oc - sb * os;
+            let s = sb * oc + cb * os;
+            let overlap = x2 * c + y2 * s - clearance - excitation(j);
+            let contact = overlap.fast_max(f64x2::ZERO);
+            let q = (k * contact * contact.sqrt()).to_array();
+            let (c, s, overlap) = (c.to_array(), s.to_array(), overlap.to_array());
+            for lane in 0..2 {
+                force += f64x2::splat(q[lane]) * f64x2::new([c[lane], s[lane]]);
+                // A load is never NaN or −0.0: this is f64::max.
+                if q[lane] > out.max_ball_load {
+                    out.max_ball_load = q[lane];
+                }
+                out.loaded_balls += u32::from(overlap[lane] > 0.0);
+            }
+        }
+        out.force = force.to_array();
         out
     }
 
@@ -168,6 +247,66 @@ impl BearingModel {
 mod tests {
     use super::*;
     use crate::model::BearingParams;
+
+    /// The contact state summed ball by ball through `for_each_ball`, as the slipping path does.
+    fn ball_by_ball(m: &BearingModel, o: &Orientation, x: f64, y: f64) -> ContactState {
+        let mut out = ContactState::default();
+        m.for_each_ball(o, None, x, y, |c, s, overlap, h| {
+            out.defect_excitation = out.defect_excitation.max(h);
+            if overlap > 0.0 {
+                let q = m.stiffness() * overlap * overlap.sqrt();
+                out.force[0] += q * c;
+                out.force[1] += q * s;
+                out.max_ball_load = out.max_ball_load.max(q);
+                out.loaded_balls += 1;
+            }
+        });
+        out
+    }
+
+    #[test]
+    fn two_lane_contact_state_is_the_ball_by_ball_one_to_the_bit() {
+        let locations = [
+            DefectLocation::InnerRace,
+            DefectLocation::OuterRace,
+            DefectLocation::Ball,
+        ];
+        let mut in_defect = 0;
+        for (z, width) in [
+            (9, 0.1778e-3),
+            (9, 5e-3),
+            (64, 7.9e-3),
+            (3, 2e-3),
+            (10, 0.0),
+        ] {
+            for location in locations {
+                let p = BearingParams {
+                    ball_count: z,
+                    defect_location: location,
+                    ..Default::default()
+                };
+                let m = BearingModel::new(p, width).unwrap();
+                for k in 0..3000 {
+                    let shaft = 0.0137 * k as f64;
+                    let o = m.orientation(shaft, 0.4 * shaft);
+                    let (x, y) = (30e-6 * (0.01 * k as f64).cos(), -25e-6 + 1e-8 * k as f64);
+                    let fast = m.contact_state(&o, None, x, y);
+                    let slow = ball_by_ball(&m, &o, x, y);
+                    let bits = |c: ContactState| {
+                        let [fx, fy] = c.force.map(f64::to_bits);
+                        let h = c.defect_excitation.to_bits();
+                        (fx, fy, c.max_ball_load.to_bits(), c.loaded_balls, h)
+                    };
+                    assert_eq!(bits(fast), bits(slow), "Z {z}, {location:?}, k {k}");
+                    in_defect += usize::from(slow.defect_excitation > 0.0);
+                }
+            }
+        }
+        assert!(
+            in_defect > 1000,
+            "{in_defect} states with a ball in the defect"
+        );
+    }
 
     #[test]
     fn hertz_force_is_zero_when_separated() {
