@@ -72,14 +72,47 @@ fn name(stat: usize) -> &'static str {
     Statistics::NAMES[stat]
 }
 
+/// The curves a claim is counted on, each keyed by its parameter (a speed or a width), and how
+/// a note names a curve.
+struct Curves {
+    /// Rounded parameter -> (parameter, points sorted by x).
+    by_parameter: BTreeMap<i64, (f64, Curve)>,
+    /// A curve's name from its parameter, e.g. "1500 rpm".
+    label: fn(f64) -> String,
+}
+
+impl Curves {
+    /// Fig. 9's curves: one per speed, over W.
+    fn per_speed(fig9: &[SweepRow]) -> Curves {
+        Curves {
+            by_parameter: curves(Figure::Fig9, fig9),
+            label: rpm_label,
+        }
+    }
+
+    /// One curve per width W, over speed (Fig. 10's grouping, of any figure's rows).
+    fn per_width(rows: &[SweepRow]) -> Curves {
+        Curves {
+            by_parameter: curves(Figure::Fig10, rows),
+            label: width_label,
+        }
+    }
+
+    /// Only the curves whose parameter satisfies `keep`.
+    fn only(self, keep: impl Fn(f64) -> bool) -> Curves {
+        Curves {
+            by_parameter: self
+                .by_parameter
+                .into_iter()
+                .filter(|(_, (parameter, _))| keep(*parameter))
+                .collect(),
+            ..self
+        }
+    }
+}
+
 /// Tallies `test` over every (curve, statistic) pair; `test` returns (satisfied, note).
-fn tally(
-    description: String,
-    curves: &BTreeMap<i64, (f64, Curve)>,
-    stats: &[usize],
-    key_label: &dyn Fn(f64) -> String,
-    test: &CurveTest,
-) -> Claim {
+fn tally(description: String, curves: &Curves, stats: &[usize], test: &CurveTest) -> Claim {
     let mut claim = Claim {
         description,
         satisfied: 0,
@@ -91,12 +124,12 @@ fn tally(
         let mut ok = 0;
         let mut n = 0;
         let mut notes = Vec::new();
-        for (key, curve) in curves.values() {
+        for (parameter, curve) in curves.by_parameter.values() {
             if let Some((satisfied, note)) = test(curve, s) {
                 n += 1;
                 ok += usize::from(satisfied);
                 if notes.len() < 4 {
-                    notes.push(format!("{}: {note}", key_label(*key)));
+                    notes.push(format!("{}: {note}", (curves.label)(*parameter)));
                 }
             }
         }
@@ -123,7 +156,7 @@ fn width_label(k: f64) -> String {
 /// Conclusion 1 (Fig. 9): dimensional statistics rise with W in the incipient stage, with little
 /// difference between speeds.
 pub(super) fn conclusion_1(fig9: &[SweepRow]) -> Conclusion {
-    let by_speed = curves(Figure::Fig9, fig9);
+    let by_speed = Curves::per_speed(fig9);
     let rise = tally(
         format!(
             "each dimensional statistic rises over W = 0..{INCIPIENT_WIDTH_MM} mm at every \
@@ -132,7 +165,6 @@ pub(super) fn conclusion_1(fig9: &[SweepRow]) -> Conclusion {
         ),
         &by_speed,
         &DIMENSIONAL,
-        &rpm_label,
         &|curve, s| {
             let part: Curve = curve
                 .iter()
@@ -206,7 +238,7 @@ pub(super) fn conclusion_1(fig9: &[SweepRow]) -> Conclusion {
 /// Conclusion 2 (Fig. 9): dimensionless statistics first rise then fall as W grows, and are
 /// larger at low speed.
 pub(super) fn conclusion_2(fig9: &[SweepRow]) -> Conclusion {
-    let by_speed = curves(Figure::Fig9, fig9);
+    let by_speed = Curves::per_speed(fig9);
     let rise_fall = tally(
         "each dimensionless statistic first rises then falls as W grows (its maximum over W \
          is at an interior width, above the W = 0 value and at least 10 % above the W = 2 mm \
@@ -214,7 +246,6 @@ pub(super) fn conclusion_2(fig9: &[SweepRow]) -> Conclusion {
             .into(),
         &by_speed,
         &DIMENSIONLESS,
-        &rpm_label,
         &|curve, s| {
             let y = ys(curve, s, 3)?;
             let (i_max, max) = arg_max(&y);
@@ -234,18 +265,14 @@ pub(super) fn conclusion_2(fig9: &[SweepRow]) -> Conclusion {
     );
     // larger at low speed: rank correlation with speed at each width W > 0 (Fig. 10's grouping,
     // one curve per width over speed, applied to Fig. 9's rows)
-    let by_width = curves(Figure::Fig10, fig9);
+    let by_width = Curves::per_width(fig9).only(|w| w > 0.0);
     let low_speed = tally(
         format!(
             "at each W > 0, each dimensionless statistic is larger at low speed (Spearman \
              ρ(speed, value) <= -{MONOTONE_RANK_CORRELATION})"
         ),
-        &by_width
-            .into_iter()
-            .filter(|(_, (w, _))| *w > 0.0)
-            .collect(),
+        &by_width,
         &DIMENSIONLESS,
-        &width_label,
         &|curve, s| {
             let (rho, _) = trend(curve, s)?;
             Some((rho <= -MONOTONE_RANK_CORRELATION, format!("ρ = {rho:.2}")))
@@ -263,10 +290,7 @@ pub(super) fn conclusion_2(fig9: &[SweepRow]) -> Conclusion {
 /// Conclusion 3 (Fig. 10, W = 0): dimensional statistics rise slowly with speed, dimensionless
 /// ones stay flat.
 pub(super) fn conclusion_3(fig10: &[SweepRow]) -> Conclusion {
-    let healthy: BTreeMap<i64, (f64, Curve)> = curves(Figure::Fig10, fig10)
-        .into_iter()
-        .filter(|(_, (w, _))| *w == 0.0)
-        .collect();
+    let healthy = Curves::per_width(fig10).only(|w| w == 0.0);
     let rise = tally(
         format!(
             "healthy bearing: each dimensional statistic rises with speed (Spearman ρ(speed, \
@@ -275,7 +299,6 @@ pub(super) fn conclusion_3(fig10: &[SweepRow]) -> Conclusion {
         ),
         &healthy,
         &DIMENSIONAL,
-        &width_label,
         &|curve, s| {
             let (rho, y) = trend(curve, s)?;
             Some((
@@ -294,7 +317,6 @@ pub(super) fn conclusion_3(fig10: &[SweepRow]) -> Conclusion {
         ),
         &healthy,
         &DIMENSIONLESS,
-        &width_label,
         &|curve, s| {
             let y = ys(curve, s, 2)?;
             let (lo, hi) = min_max(&y);
@@ -318,10 +340,7 @@ pub(super) fn conclusion_3(fig10: &[SweepRow]) -> Conclusion {
 /// Conclusion 4 (Fig. 10, W > 0): dimensionless statistics drop quickly from their maximum as
 /// speed rises.
 pub(super) fn conclusion_4(fig10: &[SweepRow]) -> Conclusion {
-    let defective: BTreeMap<i64, (f64, Curve)> = curves(Figure::Fig10, fig10)
-        .into_iter()
-        .filter(|(_, (w, _))| *w > 0.0)
-        .collect();
+    let defective = Curves::per_width(fig10).only(|w| w > 0.0);
     let drop = tally(
         "with a defect, each dimensionless statistic peaks at low speed (maximum in the lowest \
          fifth of the speed range) and drops quickly from it (down half-way from its maximum to \
@@ -329,7 +348,6 @@ pub(super) fn conclusion_4(fig10: &[SweepRow]) -> Conclusion {
             .into(),
         &defective,
         &DIMENSIONLESS,
-        &width_label,
         &|curve, s| {
             let y = ys(curve, s, 3)?;
             let x = xs(curve);
@@ -382,9 +400,11 @@ pub(super) fn conclusion_5(fig11: &[SweepRow]) -> Conclusion {
             "with a defect, each dimensionless statistic falls as the load rises (Spearman \
              ρ(load, value) <= -{MONOTONE_RANK_CORRELATION})"
         ),
-        &by_width,
+        &Curves {
+            by_parameter: by_width,
+            label: width_label,
+        },
         &DIMENSIONLESS,
-        &width_label,
         &|curve, s| {
             let (rho, y) = trend(curve, s)?;
             Some((
