@@ -8,13 +8,12 @@ model core's own results come from `cargo run --example core_csv`.
 import ctypes
 import os
 import pathlib
-import shutil
 import subprocess
 import zipfile
 
 import numpy as np
 import pytest
-from fmpy import read_model_description
+from fmpy import read_model_description, simulate_fmu
 from fmpy.fmi2 import (
     FMU2Slave,
     fmi2CallbackAllocateMemoryTYPE,
@@ -36,17 +35,29 @@ OUTPUTS = [
 INPUTS = ["load_x", "load_y", "shaft_speed", "defect_width"]
 
 
-@pytest.fixture(scope="session")
-def fmu_path():
-    path = pathlib.Path(os.environ.get("BEARING_FMU", ROOT / "target" / "fmu" / "bearing.fmu"))
+def built(variable, name, command="cargo run -p bearing-packaging"):
+    """target/fmu/<name>, or the file the environment variable names; fails the test with the
+    command that builds it when it is missing."""
+    path = pathlib.Path(os.environ.get(variable, ROOT / "target" / "fmu" / name))
     if not path.is_file():
-        pytest.fail(f"{path} not found: build it with `cargo run -p bearing-packaging` (scripts/test.sh does)")
+        pytest.fail(f"{path} not found: build it with `{command}` (scripts/test.sh does)")
     return str(path)
 
 
 @pytest.fixture(scope="session")
-def model_description(fmu_path):
-    return read_model_description(fmu_path)
+def fmu_path():
+    return built("BEARING_FMU", "bearing.fmu")
+
+
+def description_of(path_fixture):
+    """A session fixture: the model description of the FMU that the fixture `path_fixture` gives."""
+    @pytest.fixture(scope="session")
+    def description(request):
+        return read_model_description(request.getfixturevalue(path_fixture))
+    return description
+
+
+model_description = description_of("fmu_path")
 
 
 @pytest.fixture(scope="session")
@@ -145,6 +156,14 @@ def initialize(slave, tolerance=1e-6, start=0.0, stop=None):
     slave.exitInitializationMode()
 
 
+def saved_after(make_slave, vrs, steps):
+    """A new initialized slave after `steps` steps, its Host, and an FMU state saved there."""
+    slave, host = make_slave()
+    initialize(slave)
+    run(slave, vrs, 0, steps)
+    return slave, host, slave.getFMUstate()
+
+
 def run(slave, vrs, k0, n, names=("x", "ax", "shaft_angle")):
     """n communication steps of DT from k0*DT; the named outputs after each."""
     refs = [vrs[name] for name in names]
@@ -154,3 +173,77 @@ def run(slave, vrs, k0, n, names=("x", "ax", "shaft_angle")):
         slave.doStep(currentCommunicationPoint=t, communicationStepSize=(k + 1) * DT - t)
         out.append(slave.getReal(refs))
     return out
+
+
+# --- the bearing with the rotor (test_system.py with the project's runner, test_importers.py in
+# libcosim and Ecos) ---------------------------------------------------------------------------------
+
+
+def relative_difference(a, b):
+    """max |a - b| / max |b|."""
+    return float(np.max(np.abs(a - b)) / np.max(np.abs(b)))
+
+
+def envelope_spectrum(signal, fs, band):
+    """Amplitude spectrum of the Hilbert envelope of `signal` band-passed to `band` (Hz)."""
+    x = signal - signal.mean()
+    n = len(x)
+    spectrum = np.fft.fft(x)
+    f = np.fft.fftfreq(n, 1.0 / fs)
+    spectrum[(np.abs(f) < band[0]) | (np.abs(f) > band[1])] = 0.0
+    analytic = np.zeros(n)
+    analytic[0] = 1.0
+    analytic[1:(n + 1) // 2] = 2.0
+    if n % 2 == 0:
+        analytic[n // 2] = 1.0
+    envelope = np.abs(np.fft.ifft(spectrum * analytic))
+    envelope -= envelope.mean()
+    window = np.hanning(n)
+    return np.fft.rfftfreq(n, 1.0 / fs), np.abs(np.fft.rfft(envelope * window)) * 2.0 / window.sum()
+
+
+def with_ssd(ssp_path, tmp_path, edit):
+    """A copy of the .ssp whose SystemStructure.ssd is edit(text)."""
+    out = tmp_path / "edited.ssp"
+    with zipfile.ZipFile(ssp_path) as src, zipfile.ZipFile(out, "w") as dst:
+        for item in src.infolist():
+            data = src.read(item.filename)
+            if item.filename == "SystemStructure.ssd":
+                edited = edit(data.decode())
+                assert edited != data.decode(), "the edit changed nothing"
+                data = edited.encode()
+            dst.writestr(item, data)
+    return str(out)
+
+
+def bearing_equilibrium(bearing_fmu, load_x, load_y):
+    """The bearing's own static equilibrium under (load_x, load_y), healthy: its start state with
+    start_at_equilibrium (bearing::model's Newton solution, MODEL.md section 6)."""
+    r = simulate_fmu(bearing_fmu, stop_time=DT, output_interval=DT, output=["x", "y"],
+                     start_values={"load_x": load_x, "load_y": load_y, "defect_width": 0.0})
+    return r["x"][0], r["y"][0]
+
+
+STATIC = {"rotor.unbalance_mass": 0.0, "bearing.defect_width": 0.0, "rotor.static_load_y": -150.0,
+          # both start away from equilibrium: the ring at the centre, the disk on the journal
+          "bearing.start_at_equilibrium": False, "rotor.start_at_equilibrium": False}
+
+
+# At rest: the static load alone.
+STATIC_AT_REST = {**STATIC, "bearing.shaft_speed": 0.0, "rotor.shaft_speed": 0.0}
+# What a static run records.
+STATIC_RECORD = ["bearing.x", "bearing.y", "rotor.journal_force_x", "rotor.journal_force_y"]
+
+
+def assert_settled_at_the_bearings_equilibrium(r, bearing_fmu, what):
+    """The end of a STATIC_AT_REST run (recorded: STATIC_RECORD): the journal at the bearing's own
+    equilibrium under the rotor's static load, which the shaft hands it. Returns the equilibrium's x."""
+    x_eq, y_eq = bearing_equilibrium(bearing_fmu, 300.0, -150.0)
+    end = r[-1]
+    print(f"\n{what}: journal ({end['bearing.x']:.6e}, {end['bearing.y']:.6e}) m, "
+          f"bearing equilibrium ({x_eq:.6e}, {y_eq:.6e}) m")
+    assert abs(end["bearing.x"] - x_eq) < 1e-4 * abs(x_eq)
+    assert abs(end["bearing.y"] - y_eq) < 1e-4 * abs(y_eq)
+    assert abs(end["rotor.journal_force_x"] - 300.0) < 1e-2
+    assert abs(end["rotor.journal_force_y"] + 150.0) < 1e-2
+    return x_eq

@@ -2,33 +2,26 @@
 exported functions, the interface (structural parameter, array output, units), simulation, and the
 same results bit for bit as bearing.fmu (FMI 2.0) at equal steps."""
 
-import os
-import pathlib
 import subprocess
 import zipfile
 
 import numpy as np
 import pytest
-from fmpy import read_model_description, simulate_fmu
+from fmpy import simulate_fmu
 from fmpy.fmi3 import FMU3Slave, _FMU3
 from fmpy.validation import validate_fmu
 
-from conftest import DT, OUTPUTS, ROOT
+from conftest import DT, OUTPUTS, built, description_of
 
 REAL_OUTPUTS = [name for name in OUTPUTS if name != "loaded_balls"]
 
 
 @pytest.fixture(scope="session")
 def fmi3_path():
-    path = pathlib.Path(os.environ.get("BEARING_FMI3_FMU", ROOT / "target" / "fmu" / "bearing-fmi3.fmu"))
-    if not path.is_file():
-        pytest.fail(f"{path} not found: build it with `cargo run -p bearing-packaging` (scripts/test.sh does)")
-    return str(path)
+    return built("BEARING_FMI3_FMU", "bearing-fmi3.fmu")
 
 
-@pytest.fixture(scope="session")
-def fmi3_description(fmi3_path):
-    return read_model_description(fmi3_path)
+fmi3_description = description_of("fmi3_path")
 
 
 def test_validate_fmu_reports_no_problems(fmi3_path):

@@ -3,7 +3,6 @@ against the model core's own results, FMU states, instances, refusals and recove
 
 import math
 import os
-import pathlib
 import shutil
 import zipfile
 
@@ -14,7 +13,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2LastSuccessfulTime, fmi2Terminated
 from fmpy.validation import validate_fmu
 
-from conftest import DT, INPUTS, OUTPUTS, initialize, run
+from conftest import DT, INPUTS, OUTPUTS, initialize, run, saved_after
 
 # MODEL.md section 13's outputs, after those of section 12 in modelDescription.xml.
 REALISM_OUTPUTS = ["housing_x", "housing_y", "sensor_acceleration"]
@@ -121,10 +120,7 @@ def test_fmpy_simulate_with_no_options_runs_the_default_experiment(fmu_path):
 
 
 def test_get_and_set_state_roll_back_exactly(make_slave, vrs):
-    slave, _ = make_slave()
-    initialize(slave)
-    run(slave, vrs, 0, 60)
-    state = slave.getFMUstate()
+    slave, _, state = saved_after(make_slave, vrs, 60)
     first = run(slave, vrs, 60, 120)
     slave.setFMUstate(state)
     assert run(slave, vrs, 60, 120) == first
@@ -152,10 +148,7 @@ def test_serialized_state_round_trips_into_another_instance(make_slave, vrs):
 
 
 def test_corrupted_serialized_states_are_refused(make_slave, vrs):
-    slave, host = make_slave()
-    initialize(slave)
-    run(slave, vrs, 0, 10)
-    state = slave.getFMUstate()
+    slave, host, state = saved_after(make_slave, vrs, 10)
     data = slave.serializeFMUstate(state)
     flipped = bytearray(data)
     flipped[len(data) // 2] ^= 0x01
@@ -226,10 +219,7 @@ def refusals(vrs):
 @pytest.mark.parametrize("recovery", ["setFMUstate", "reset"])
 def test_refused_calls_log_a_message_and_the_instance_recovers(make_slave, vrs, index, recovery):
     what, provoke, expected = refusals(vrs)[index]
-    slave, host = make_slave()
-    initialize(slave)
-    run(slave, vrs, 0, 20)
-    state = slave.getFMUstate()
+    slave, host, state = saved_after(make_slave, vrs, 20)
     reference = run(slave, vrs, 20, 30)
     slave.setFMUstate(state)
     before = slave.getReal([vrs["x"], vrs["load_x"], vrs["defect_width"]])

@@ -24,8 +24,8 @@ from fmpy.validation import validate_fmu
 
 import importers
 import system_runner
-from conftest import INPUTS, OUTPUTS
-from test_system import STATIC, bearing_equilibrium, envelope_spectrum, relative_difference, with_ssd
+from conftest import (INPUTS, OUTPUTS, STATIC_AT_REST, STATIC_RECORD, assert_settled_at_the_bearings_equilibrium,
+                      envelope_spectrum, relative_difference, with_ssd)
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 FMU_DIR = ROOT / "target" / "fmu"
@@ -242,25 +242,14 @@ def test_libcosim_and_ecos_move_the_system_identically(engine_runs):
         assert 0.0 < d < 0.05, (name, d)
 
 
-STATIC_AT_REST = {**STATIC, "bearing.shaft_speed": 0.0, "rotor.shaft_speed": 0.0}
-
-
 @pytest.mark.parametrize("importer", SSP_IMPORTERS)
 def test_static_journal_settles_at_the_bearings_own_equilibrium_in_each_engine(importer, system):
-    x_eq, y_eq = bearing_equilibrium(str(FMU_DIR / "bearing.fmu"), 300.0, -150.0)
-    record = ["bearing.x", "bearing.y", "rotor.journal_force_x", "rotor.journal_force_y"]
     # 1 s, where the runner needs 0.5 s: the loop's extra step of delay damps the journal's
     # approach less (at 0.5 s it is still 1.3e-4 of y away, at 1 s 3e-7).
-    r = importers.SSP_IMPORTERS[importer](system, SSP_STEP, int(round(1.0 / SSP_STEP)), record,
+    r = importers.SSP_IMPORTERS[importer](system, SSP_STEP, int(round(1.0 / SSP_STEP)), STATIC_RECORD,
                                           parameters=STATIC_AT_REST)
-    end = r[-1]
-    print(f"\n{importer}, static, 0 rpm, 1 s: journal ({end['bearing.x']:.6e}, {end['bearing.y']:.6e}) m, "
-          f"bearing equilibrium ({x_eq:.6e}, {y_eq:.6e}) m")
-    assert abs(end["bearing.x"] - x_eq) < 1e-4 * abs(x_eq)
-    assert abs(end["bearing.y"] - y_eq) < 1e-4 * abs(y_eq)
-    # Through the engine's connection the shaft hands the journal the static load.
-    assert abs(end["rotor.journal_force_x"] - 300.0) < 1e-2
-    assert abs(end["rotor.journal_force_y"] + 150.0) < 1e-2
+    # The journal at the bearing's equilibrium; through the engine's connection the shaft hands it the static load.
+    x_eq = assert_settled_at_the_bearings_equilibrium(r, str(FMU_DIR / "bearing.fmu"), f"{importer}, static, 0 rpm, 1 s")
     # It got there from far away: the ring started at the centre, 25 um from it.
     assert r["bearing.x"][0] < 0.1 * x_eq
 

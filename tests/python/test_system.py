@@ -8,8 +8,6 @@ equilibrium under the rotor's static load; the envelope spectrum of the disk acc
 the BPFI line; bad wiring gives a clear error, not a silent zero.
 """
 
-import os
-import pathlib
 import re
 import zipfile
 
@@ -22,19 +20,17 @@ from fmpy.ssp.ssd import read_ssd
 from fmpy.validation import validate_fmu
 
 import system_runner
+from conftest import (STATIC, STATIC_AT_REST, STATIC_RECORD, assert_settled_at_the_bearings_equilibrium, built,
+                      envelope_spectrum, relative_difference, with_ssd)
 from system_runner import WiringError
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
 CWRU_SPEED = 1797.0 * np.pi / 30.0  # rad/s
 FS = 12000.0  # Hz, the CWRU sampling rate
 
 
 @pytest.fixture(scope="session")
 def ssp_path():
-    path = pathlib.Path(os.environ.get("BEARING_ROTOR_SSP", ROOT / "target" / "fmu" / "bearing_rotor.ssp"))
-    if not path.is_file():
-        pytest.fail(f"{path} not found: build it with `cargo run -p bearing-packaging -- system` (scripts/test.sh does)")
-    return str(path)
+    return built("BEARING_ROTOR_SSP", "bearing_rotor.ssp", "cargo run -p bearing-packaging -- system")
 
 
 @pytest.fixture(scope="session")
@@ -48,43 +44,6 @@ def fmus(ssp_path, tmp_path_factory):
     directory = tmp_path_factory.mktemp("ssp_resources")
     with zipfile.ZipFile(ssp_path) as z:
         return {name: z.extract(f"resources/{name}.fmu", directory) for name in ("bearing", "rotor")}
-
-
-def relative_difference(a, b):
-    """max |a - b| / max |b|."""
-    return float(np.max(np.abs(a - b)) / np.max(np.abs(b)))
-
-
-def envelope_spectrum(signal, fs, band):
-    """Amplitude spectrum of the Hilbert envelope of `signal` band-passed to `band` (Hz)."""
-    x = signal - signal.mean()
-    n = len(x)
-    spectrum = np.fft.fft(x)
-    f = np.fft.fftfreq(n, 1.0 / fs)
-    spectrum[(np.abs(f) < band[0]) | (np.abs(f) > band[1])] = 0.0
-    analytic = np.zeros(n)
-    analytic[0] = 1.0
-    analytic[1:(n + 1) // 2] = 2.0
-    if n % 2 == 0:
-        analytic[n // 2] = 1.0
-    envelope = np.abs(np.fft.ifft(spectrum * analytic))
-    envelope -= envelope.mean()
-    window = np.hanning(n)
-    return np.fft.rfftfreq(n, 1.0 / fs), np.abs(np.fft.rfft(envelope * window)) * 2.0 / window.sum()
-
-
-def with_ssd(ssp_path, tmp_path, edit):
-    """A copy of the .ssp whose SystemStructure.ssd is edit(text)."""
-    out = tmp_path / "edited.ssp"
-    with zipfile.ZipFile(ssp_path) as src, zipfile.ZipFile(out, "w") as dst:
-        for item in src.infolist():
-            data = src.read(item.filename)
-            if item.filename == "SystemStructure.ssd":
-                edited = edit(data.decode())
-                assert edited != data.decode(), "the edit changed nothing"
-                data = edited.encode()
-            dst.writestr(item, data)
-    return str(out)
 
 
 # --- the rotor FMU on its own --------------------------------------------------------------------
@@ -164,31 +123,9 @@ def test_coupled_run_is_stable_and_converges_as_the_communication_step_shrinks(s
     assert relative_difference(runs[48000]["rotor.disk_ax"], reference["rotor.disk_ax"]) < 0.1
 
 
-def bearing_equilibrium(bearing_fmu, load_x, load_y):
-    """The bearing's own static equilibrium under (load_x, load_y), healthy: its start state with
-    start_at_equilibrium (bearing::model's Newton solution, MODEL.md section 6)."""
-    r = simulate_fmu(bearing_fmu, stop_time=1 / FS, output_interval=1 / FS, output=["x", "y"],
-                     start_values={"load_x": load_x, "load_y": load_y, "defect_width": 0.0})
-    return r["x"][0], r["y"][0]
-
-
-STATIC = {"rotor.unbalance_mass": 0.0, "bearing.defect_width": 0.0, "rotor.static_load_y": -150.0,
-          # both start away from equilibrium: the ring at the centre, the disk on the journal
-          "bearing.start_at_equilibrium": False, "rotor.start_at_equilibrium": False}
-
-
 def test_static_journal_settles_at_the_bearings_own_equilibrium_under_the_rotors_load(system, fmus):
-    x_eq, y_eq = bearing_equilibrium(fmus["bearing"], 300.0, -150.0)
-    r = system_runner.simulate(system, 1 / FS, stop_time=0.5,
-                               parameters={**STATIC, "bearing.shaft_speed": 0.0, "rotor.shaft_speed": 0.0},
-                               record=["bearing.x", "bearing.y", "rotor.journal_force_x", "rotor.journal_force_y"])
-    end = r[-1]
-    print(f"\nstatic, 0 rpm: journal ({end['bearing.x']:.6e}, {end['bearing.y']:.6e}) m, "
-          f"bearing equilibrium ({x_eq:.6e}, {y_eq:.6e}) m")
-    assert abs(end["bearing.x"] - x_eq) < 1e-4 * abs(x_eq)
-    assert abs(end["bearing.y"] - y_eq) < 1e-4 * abs(y_eq)
-    assert abs(end["rotor.journal_force_x"] - 300.0) < 1e-2
-    assert abs(end["rotor.journal_force_y"] + 150.0) < 1e-2
+    r = system_runner.simulate(system, 1 / FS, stop_time=0.5, parameters=STATIC_AT_REST, record=STATIC_RECORD)
+    assert_settled_at_the_bearings_equilibrium(r, fmus["bearing"], "static, 0 rpm")
     # It got there from far away: the ring started at the centre, 25 um from it.
     assert r["bearing.x"][0] == 0.0
 

@@ -21,15 +21,40 @@ fn or_null<T>(null: bool, values: &mut [T]) -> *mut T {
 }
 
 impl<M: Fuzzed> Sequence<'_, M> {
+    /// Whether the state now saved was reused (drawn) and the slot to pass: that state or NULL.
+    fn reuse_or_new(&mut self) -> (bool, fmi2FMUstate) {
+        let reuse = !self.states.is_empty() && self.rng.chance(0.3);
+        let slot = if reuse {
+            self.states[0].state
+        } else {
+            ptr::null_mut()
+        };
+        (reuse, slot)
+    }
+
+    /// Keeps a state a call saved: in the reused first slot, or as a new live state.
+    fn keep(&mut self, reuse: bool, state: fmi2FMUstate, saved_in: MachineState) {
+        if reuse {
+            self.states[0].saved_in = saved_in;
+        } else {
+            self.states.push(Live { state, saved_in });
+        }
+    }
+
+    /// The lifecycle state a live FMU state was saved in; None for any other pointer.
+    fn saved_in(&self, state: fmi2FMUstate) -> Option<MachineState> {
+        let live = self.states.iter().find(|l| l.state == state);
+        live.map(|l| l.saved_in)
+    }
+
     /// fmi2SetDebugLogging, fmi2SetupExperiment, fmi2Enter/ExitInitializationMode,
     /// fmi2Terminate, fmi2Reset.
     pub(super) unsafe fn lifecycle_call(
         &mut self,
         name: &'static str,
         c: fmi2Component,
-        ours: bool,
-        after: &mut Option<MachineState>,
     ) -> fmi2Status {
+        let ours = c == self.f.c;
         unsafe {
             match name {
                 "fmi2SetDebugLogging" => {
@@ -78,23 +103,24 @@ impl<M: Fuzzed> Sequence<'_, M> {
                     }
                     s
                 }
-                "fmi2EnterInitializationMode" => {
-                    *after = Some(MachineState::InitializationMode);
+                "fmi2EnterInitializationMode" | "fmi2ExitInitializationMode" | "fmi2Terminate" => {
+                    let fns = self.f.fns;
+                    let (function, next) = match name {
+                        "fmi2EnterInitializationMode" => (
+                            fns.enter_initialization_mode,
+                            MachineState::InitializationMode,
+                        ),
+                        "fmi2ExitInitializationMode" => {
+                            (fns.exit_initialization_mode, MachineState::StepComplete)
+                        }
+                        _ => (fns.terminate, MachineState::Terminated),
+                    };
+                    self.after = Some(next);
                     self.note(name.into());
-                    (self.f.fns.enter_initialization_mode)(c)
-                }
-                "fmi2ExitInitializationMode" => {
-                    *after = Some(MachineState::StepComplete);
-                    self.note(name.into());
-                    (self.f.fns.exit_initialization_mode)(c)
-                }
-                "fmi2Terminate" => {
-                    *after = Some(MachineState::Terminated);
-                    self.note(name.into());
-                    (self.f.fns.terminate)(c)
+                    function(c)
                 }
                 "fmi2Reset" => {
-                    *after = Some(MachineState::Instantiated);
+                    self.after = Some(MachineState::Instantiated);
                     self.note(name.into());
                     let s = (self.f.fns.reset)(c);
                     if s == fmi2Status::fmi2OK && ours {
@@ -191,21 +217,11 @@ impl<M: Fuzzed> Sequence<'_, M> {
     }
 
     /// fmi2Get/Set/FreeFMUstate, fmi2SerializedFMUstateSize, fmi2(De)SerializeFMUstate.
-    pub(super) unsafe fn state_call(
-        &mut self,
-        name: &'static str,
-        c: fmi2Component,
-        after: &mut Option<MachineState>,
-    ) -> fmi2Status {
+    pub(super) unsafe fn state_call(&mut self, name: &'static str, c: fmi2Component) -> fmi2Status {
         unsafe {
             match name {
                 "fmi2GetFMUstate" => {
-                    let reuse = !self.states.is_empty() && self.rng.chance(0.3);
-                    let mut slot: fmi2FMUstate = if reuse {
-                        self.states[0].state
-                    } else {
-                        ptr::null_mut()
-                    };
+                    let (reuse, mut slot) = self.reuse_or_new();
                     let null_slot = self.rng.chance(0.03);
                     self.note(format!("{name}(reuse={reuse}, null={null_slot})"));
                     let state_now = self.f.machine_state();
@@ -220,14 +236,10 @@ impl<M: Fuzzed> Sequence<'_, M> {
                     if s == fmi2Status::fmi2OK {
                         if reuse {
                             assert_eq!(slot, self.states[0].state, "a reused state moved");
-                            self.states[0].saved_in = state_now;
                         } else {
                             assert!(!slot.is_null());
-                            self.states.push(Live {
-                                state: slot,
-                                saved_in: state_now,
-                            });
                         }
+                        self.keep(reuse, slot, state_now);
                     } else {
                         assert!(reuse || slot.is_null(), "a state was returned with {s:?}");
                     }
@@ -235,12 +247,8 @@ impl<M: Fuzzed> Sequence<'_, M> {
                 }
                 "fmi2SetFMUstate" => {
                     let st = self.state_arg();
-                    let saved_in = self
-                        .states
-                        .iter()
-                        .find(|l| l.state == st)
-                        .map(|l| l.saved_in);
-                    *after = saved_in;
+                    let saved_in = self.saved_in(st);
+                    self.after = saved_in;
                     self.note(format!("{name}(known={})", saved_in.is_some()));
                     (self.f.fns.set_fmu_state)(c, st)
                 }
@@ -274,11 +282,7 @@ impl<M: Fuzzed> Sequence<'_, M> {
                 }
                 "fmi2SerializeFMUstate" => {
                     let st = self.state_arg();
-                    let saved_in = self
-                        .states
-                        .iter()
-                        .find(|l| l.state == st)
-                        .map(|l| l.saved_in);
+                    let saved_in = self.saved_in(st);
                     let mut size = 0usize;
                     if saved_in.is_some() {
                         (self.f.fns.serialized_fmu_state_size)(self.f.c, st, &mut size);
@@ -325,12 +329,7 @@ impl<M: Fuzzed> Sequence<'_, M> {
                         bytes[at] ^= 1 << self.rng.below(8);
                         mutated = true;
                     }
-                    let reuse = !self.states.is_empty() && self.rng.chance(0.3);
-                    let mut slot: fmi2FMUstate = if reuse {
-                        self.states[0].state
-                    } else {
-                        ptr::null_mut()
-                    };
+                    let (reuse, mut slot) = self.reuse_or_new();
                     self.note(format!(
                         "{name}(len={}, mutated={mutated}, reuse={reuse})",
                         bytes.len()
@@ -345,14 +344,7 @@ impl<M: Fuzzed> Sequence<'_, M> {
                         let saved_in = saved_in
                             .filter(|_| !mutated)
                             .expect("corrupted bytes were accepted");
-                        if reuse {
-                            self.states[0].saved_in = saved_in;
-                        } else {
-                            self.states.push(Live {
-                                state: slot,
-                                saved_in,
-                            });
-                        }
+                        self.keep(reuse, slot, saved_in);
                     }
                     s
                 }
@@ -362,26 +354,9 @@ impl<M: Fuzzed> Sequence<'_, M> {
     }
 
     /// fmi2DoStep, fmi2CancelStep and the derivative functions (not supported).
-    pub(super) unsafe fn step_call(
-        &mut self,
-        name: &'static str,
-        c: fmi2Component,
-        after: &mut Option<MachineState>,
-    ) -> fmi2Status {
+    pub(super) unsafe fn step_call(&mut self, name: &'static str, c: fmi2Component) -> fmi2Status {
         unsafe {
             match name {
-                "fmi2GetDirectionalDerivative" => {
-                    self.note(name.into());
-                    (self.f.fns.get_directional_derivative)(c)
-                }
-                "fmi2SetRealInputDerivatives" => {
-                    self.note(name.into());
-                    (self.f.fns.set_real_input_derivatives)(c)
-                }
-                "fmi2GetRealOutputDerivatives" => {
-                    self.note(name.into());
-                    (self.f.fns.get_real_output_derivatives)(c)
-                }
                 "fmi2DoStep" => {
                     let t = self.f.time();
                     let bad = self.rng.chance(self.bad);
@@ -411,18 +386,25 @@ impl<M: Fuzzed> Sequence<'_, M> {
                     }
                     self.note(format!("{name}({current}, {h})"));
                     let s = (self.f.fns.do_step)(c, current, h, fmi2False);
-                    *after = Some(if s == fmi2Status::fmi2Discard {
+                    self.after = Some(if s == fmi2Status::fmi2Discard {
                         MachineState::StepFailed
                     } else {
                         MachineState::StepComplete
                     });
                     s
                 }
-                "fmi2CancelStep" => {
+                _ => {
+                    let fns = self.f.fns;
+                    let unsupported = match name {
+                        "fmi2GetDirectionalDerivative" => fns.get_directional_derivative,
+                        "fmi2SetRealInputDerivatives" => fns.set_real_input_derivatives,
+                        "fmi2GetRealOutputDerivatives" => fns.get_real_output_derivatives,
+                        "fmi2CancelStep" => fns.cancel_step,
+                        _ => unreachable!("{name}"),
+                    };
                     self.note(name.into());
-                    (self.f.fns.cancel_step)(c)
+                    unsupported(c)
                 }
-                _ => unreachable!("{name}"),
             }
         }
     }

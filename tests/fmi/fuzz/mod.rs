@@ -112,6 +112,9 @@ struct Sequence<'a, M: Fuzzed> {
     calls: Vec<String>,
     /// Whether the host set a stop time (a huge step is then refused, not integrated).
     stop_time: bool,
+    /// The lifecycle state the standard prescribes after the current call if it succeeds (None:
+    /// unchanged); the call generators set it.
+    after: Option<MachineState>,
     /// This sequence's probability of a bad argument or a call out of order (0.02..0.4).
     bad: f64,
 }
@@ -260,7 +263,7 @@ impl<M: Fuzzed> Sequence<'_, M> {
         let name = self.pick_function();
         let c = self.component();
         let ours = c == self.f.c;
-        let mut after = None;
+        self.after = None;
         // SAFETY: every pointer passed is valid, NULL, or one the FMU must recognise as foreign.
         let status = unsafe {
             match name {
@@ -269,18 +272,18 @@ impl<M: Fuzzed> Sequence<'_, M> {
                 | "fmi2EnterInitializationMode"
                 | "fmi2ExitInitializationMode"
                 | "fmi2Terminate"
-                | "fmi2Reset" => self.lifecycle_call(name, c, ours, &mut after),
+                | "fmi2Reset" => self.lifecycle_call(name, c),
                 n if n.starts_with("fmi2Get") && n.ends_with("Status") => self.status_call(name, c),
-                n if n.contains("FMUstate") => self.state_call(name, c, &mut after),
+                n if n.contains("FMUstate") => self.state_call(name, c),
                 "fmi2DoStep"
                 | "fmi2CancelStep"
                 | "fmi2GetDirectionalDerivative"
                 | "fmi2SetRealInputDerivatives"
-                | "fmi2GetRealOutputDerivatives" => self.step_call(name, c, &mut after),
+                | "fmi2GetRealOutputDerivatives" => self.step_call(name, c),
                 _ => self.value_call(name, c),
             }
         };
-        (name, status, after, ours)
+        (name, status, self.after, ours)
     }
 
     fn note(&mut self, call: String) {
@@ -406,6 +409,7 @@ fn run_sequence<M: Fuzzed>(seed: u64, trace: bool, tally: &mut Tally) -> usize {
         trace,
         calls: Vec::new(),
         stop_time: false,
+        after: None,
         bad: 0.0,
     };
     seq.bad = 0.02 + 0.38 * seq.rng.unit();
