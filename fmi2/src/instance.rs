@@ -30,7 +30,6 @@ impl fmu_core::instance::Version for Fmi2 {
 
     const INSTANCE_TAG: u64 = INSTANCE_MAGIC;
     const AFTER_ERROR_NOTE: &'static str = "";
-    const RECOVER: &'static str = "fmi2Terminate, fmi2SetFMUstate or fmi2Reset";
     // fmi2Get* and fmi2Set* take one value per value reference.
     const N_VALUES: &'static str = "nvr";
     const SETUP_EXPERIMENT: Call = Call::SetupExperiment;

@@ -5,7 +5,7 @@
 
 use std::fmt;
 
-use fmu_core::machine::{Function, Lifecycle};
+use fmu_core::machine::{Function, IncompleteStep, Lifecycle};
 
 /// The state of one instance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -54,7 +54,8 @@ impl Lifecycle for MachineState {
     const STEP_MODE: MachineState = MachineState::StepComplete;
     const TERMINATED: MachineState = MachineState::Terminated;
     // fmi2Terminated is then true, and stepFailed allows no further fmi2DoStep.
-    const STEP_FAILED: Option<MachineState> = Some(MachineState::StepFailed);
+    const INCOMPLETE_STEP: IncompleteStep<MachineState> =
+        IncompleteStep::Enter(MachineState::StepFailed);
     const AFTER_ERROR: MachineState = MachineState::Error;
 
     fn name(self) -> &'static str {

@@ -3,7 +3,7 @@
 
 pub use fmu_core::variable::*;
 
-use fmu_core::Fault;
+use fmu_core::{Fault, Refusal};
 
 use crate::machine::MachineState;
 
@@ -11,11 +11,13 @@ use crate::machine::MachineState;
 /// calls per variable); the fault says why not.
 pub fn check_settable(variable: &'static Variable, state: MachineState) -> Result<(), Fault> {
     let refuse = |reason: &'static str| {
-        Err(Fault::NotSettable {
+        Err(Fault::variable(
             variable,
-            state: state.name(),
-            reason,
-        })
+            Refusal::NotSettable {
+                state: state.name(),
+                reason,
+            },
+        ))
     };
     match variable.causality {
         Causality::Output => refuse("it is an output, computed by the FMU"),

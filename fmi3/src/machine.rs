@@ -9,7 +9,7 @@
 
 use std::fmt;
 
-use fmu_core::machine::{Function, Lifecycle};
+use fmu_core::machine::{Function, IncompleteStep, Lifecycle};
 
 /// The state of one instance.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -53,8 +53,9 @@ impl Lifecycle for MachineState {
     // eventModeUsed is always false here, so Step Mode follows initialization.
     const STEP_MODE: MachineState = MachineState::StepMode;
     const TERMINATED: MachineState = MachineState::Terminated;
-    // After an incomplete step the instance stays in Step Mode with terminateSimulation = true.
-    const STEP_FAILED: Option<MachineState> = None;
+    const INCOMPLETE_STEP: IncompleteStep<MachineState> = IncompleteStep::AskToTerminate {
+        recover: "fmi3Terminate, fmi3SetFMUState or fmi3Reset",
+    };
     // Section 2.3: an error in the super state "FMU State Setable" leads to Terminated.
     const AFTER_ERROR: MachineState = MachineState::Terminated;
 

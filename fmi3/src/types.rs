@@ -82,19 +82,6 @@ impl From<fmu_core::Status> for fmi3Status {
     }
 }
 
-impl fmi3Status {
-    /// The name used in log messages.
-    pub fn name(self) -> &'static str {
-        match self {
-            fmi3Status::fmi3OK => "fmi3OK",
-            fmi3Status::fmi3Warning => "fmi3Warning",
-            fmi3Status::fmi3Discard => "fmi3Discard",
-            fmi3Status::fmi3Error => "fmi3Error",
-            fmi3Status::fmi3Fatal => "fmi3Fatal",
-        }
-    }
-}
-
 /// `fmi3LogMessageCallback`: unlike FMI 2.0 there is no format string, the message is plain text.
 pub type fmi3LogMessageCallback =
     Option<unsafe extern "C" fn(fmi3InstanceEnvironment, fmi3Status, fmi3String, fmi3String)>;

@@ -5,7 +5,7 @@
 use std::fmt;
 
 pub use fmu_core::variable::number;
-use fmu_core::{Fault, TableRow};
+use fmu_core::{Fault, Refusal, TableRow};
 
 use crate::machine::MachineState;
 use crate::types::fmi3ValueReference;
@@ -127,11 +127,13 @@ impl Variable {
     /// Initialization Mode; inputs and tunable parameters in Step Mode).
     pub fn check_settable(&'static self, state: MachineState) -> Result<(), Fault> {
         let refuse = |reason: &'static str| {
-            Err(Fault::NotSettable {
-                variable: self,
-                state: state.name(),
-                reason,
-            })
+            Err(Fault::variable(
+                self,
+                Refusal::NotSettable {
+                    state: state.name(),
+                    reason,
+                },
+            ))
         };
         match (self.causality, state) {
             (Causality::Independent, _) => {
@@ -166,10 +168,8 @@ impl Variable {
     /// with a start value exist yet.
     pub fn check_gettable(&'static self, state: MachineState) -> Result<(), Fault> {
         if state == MachineState::Instantiated && self.is_calculated() {
-            return Err(Fault::NotYetComputed {
-                variable: self,
-                before: "fmi3EnterInitializationMode",
-            });
+            let before = "fmi3EnterInitializationMode";
+            return Err(Fault::variable(self, Refusal::NotYetComputed { before }));
         }
         Ok(())
     }

@@ -38,34 +38,12 @@ pub enum Fault {
     },
     #[error("unknown value reference {vr}: no {kind} variable has it")]
     UnknownValueReference { vr: ValueReference, kind: String },
-    #[error("{} is a {}, not a {requested}", variable.label(), variable.type_name())]
-    WrongType {
+    /// A refusal because of what a variable is, or of the value given for it; the message starts
+    /// with the variable.
+    #[error("{} {refusal}", variable.label())]
+    Variable {
         variable: &'static dyn Described,
-        requested: String,
-    },
-    #[error("{} cannot be set in state {state}: {reason}", variable.label())]
-    NotSettable {
-        variable: &'static dyn Described,
-        state: &'static str,
-        reason: &'static str,
-    },
-    /// A calculated variable without a start value, read before the version's function that
-    /// computes it (`before`).
-    #[error("{} has no value before {before} (it is calculated, without a start value)", variable.label())]
-    NotYetComputed {
-        variable: &'static dyn Described,
-        before: &'static str,
-    },
-    #[error("{} = {value:?} is not a finite number", variable.label())]
-    NotFinite {
-        variable: &'static dyn Described,
-        value: f64,
-    },
-    #[error("{} = {value} is outside its range {limit}", variable.label())]
-    OutOfRange {
-        variable: &'static dyn Described,
-        value: String,
-        limit: String,
+        refusal: Refusal,
     },
     /// The count of values (`argument`) does not match what the value references need.
     #[error("{argument} = {given}, but the {n_vr} value references need {needed} values (arrays count all their elements)")]
@@ -105,7 +83,32 @@ pub enum Fault {
     Panic(String),
 }
 
+/// What is wrong with a variable or with the value given for it ([`Fault::Variable`]).
+#[derive(Debug, Error)]
+pub enum Refusal {
+    #[error("is a {actual}, not a {requested}")]
+    WrongType { actual: String, requested: String },
+    #[error("cannot be set in state {state}: {reason}")]
+    NotSettable {
+        state: &'static str,
+        reason: &'static str,
+    },
+    /// A calculated variable without a start value, read before the version's function that
+    /// computes it (`before`).
+    #[error("has no value before {before} (it is calculated, without a start value)")]
+    NotYetComputed { before: &'static str },
+    #[error("= {value:?} is not a finite number")]
+    NotFinite { value: f64 },
+    #[error("= {value} is outside its range {limit}")]
+    OutOfRange { value: String, limit: String },
+}
+
 impl Fault {
+    /// Convenience for [`Fault::Variable`].
+    pub fn variable(variable: &'static dyn Described, refusal: Refusal) -> Fault {
+        Fault::Variable { variable, refusal }
+    }
+
     /// The status this fault returns to the host.
     pub fn status(&self) -> Status {
         Status::Error

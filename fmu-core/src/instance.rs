@@ -3,11 +3,13 @@
 //! its functions and what differs by its standard in a [`Version`]; its C layer turns pointers
 //! into slices, guards against panics and calls these methods.
 
+use std::fmt;
+
 use crate::categories::{LOG_CALLS, LOG_CATEGORIES, LOG_EVENTS, LOG_STATUS_DISCARD};
 use crate::categories::{LOG_STATUS_ERROR, LOG_STATUS_WARNING};
 use crate::fault::{Fault, Status};
 use crate::logging::{LogSink, Logger};
-use crate::machine::{Function, Lifecycle};
+use crate::machine::{Function, IncompleteStep, Lifecycle};
 use crate::model::{Experiment, FmuModel, ModelFault};
 use crate::time::{communication_tolerance, StepGrid};
 use crate::variable::{lookup, TableRow, ValueReference};
@@ -26,8 +28,6 @@ pub trait Version: 'static {
     const INSTANCE_TAG: u64;
     /// What the message of a refused call adds about the state it leaves the instance in.
     const AFTER_ERROR_NOTE: &'static str;
-    /// What to call after the FMU asked to terminate ([`Fault::TerminateRequested`]).
-    const RECOVER: &'static str;
     /// The argument that counts the values of a Get or Set ([`Fault::ValueCount`]).
     const N_VALUES: &'static str;
     /// The function that gives the stop time (fmi2SetupExperiment, fmi3EnterInitializationMode).
@@ -192,9 +192,10 @@ impl<V: Version, M: FmuModel> Instance<V, M> {
         &mut self,
         call: V::Call,
         logging_on: bool,
-        categories: &[&str],
+        categories: &[String],
     ) -> Status {
-        let unknown = self.logger.set_debug_logging(logging_on, categories);
+        let categories: Vec<&str> = categories.iter().map(String::as_str).collect();
+        let unknown = self.logger.set_debug_logging(logging_on, &categories);
         if unknown.is_empty() {
             return Status::Ok;
         }
@@ -240,6 +241,23 @@ impl<V: Version, M: FmuModel> Instance<V, M> {
         core.last_successful_time = start_time;
         core.dirty = true;
         Ok(Status::Ok)
+    }
+
+    /// The experiment as the host passes it (fmi2SetupExperiment, fmi3EnterInitializationMode:
+    /// each "defined" flag the C Boolean it gives, then the value), logged (category logCalls).
+    pub fn host_experiment<B: Copy + fmt::Display + Into<i32>>(
+        &mut self,
+        call: V::Call,
+        (tolerance_defined, tolerance): (B, f64),
+        start_time: f64,
+        (stop_time_defined, stop_time): (B, f64),
+    ) -> Result<Status, Fault> {
+        self.log_call(call, || {
+            format!("toleranceDefined={tolerance_defined}, tolerance={tolerance}, startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time}")
+        });
+        let tolerance = (tolerance_defined.into() != 0).then_some(tolerance);
+        let stop_time = (stop_time_defined.into() != 0).then_some(stop_time);
+        self.setup_experiment(tolerance, start_time, stop_time)
     }
 
     /// EnterInitializationMode.
@@ -292,11 +310,11 @@ impl<V: Version, M: FmuModel> Instance<V, M> {
     /// DoStep: integrates exactly to the end of the step (origin + n·h on a grid of equal
     /// steps), or returns Discard with the time reached and the FMU asking to terminate.
     pub fn do_step(&mut self, call: V::Call, current: f64, step: f64) -> Result<Status, Fault> {
-        if self.core.terminated && State::<V>::STEP_FAILED.is_none() {
-            return Err(Fault::TerminateRequested {
-                time: self.core.time,
-                recover: V::RECOVER,
-            });
+        if let (true, IncompleteStep::AskToTerminate { recover }) =
+            (self.core.terminated, State::<V>::INCOMPLETE_STEP)
+        {
+            let time = self.core.time;
+            return Err(Fault::TerminateRequested { time, recover });
         }
         if !(step.is_finite() && step > 0.0) {
             let reason = "must be finite and > 0";
@@ -359,7 +377,7 @@ impl<V: Version, M: FmuModel> Instance<V, M> {
         core.grid = None;
         core.last_successful_time = failure.time_reached;
         core.terminated = true;
-        if let Some(state) = State::<V>::STEP_FAILED {
+        if let IncompleteStep::Enter(state) = State::<V>::INCOMPLETE_STEP {
             core.state = state;
         }
         let message = format!(

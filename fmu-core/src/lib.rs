@@ -1,11 +1,17 @@
 //! What the FMI glues of every version share, with no FMI version's names in it: the trait a
-//! model implements ([`FmuModel`]), the variable table its generated code provides ([`ModelInfo`]),
-//! the typed faults and the status they map to ([`Fault`], [`Status`]), the framing of serialized
-//! FMU states ([`state_format`]), the log categories every FMU declares ([`categories`]), the panic
-//! guard ([`panic`]) and the time keeping of a step ([`time`]).
+//! model implements ([`FmuModel`]), the variable table its generated code provides ([`ModelInfo`])
+//! and the view of any version's table the checks use ([`TableRow`]), one instance generic over
+//! the version ([`instance`]: lifecycle, time keeping, value getters and setters), FMU states in
+//! memory and as bytes ([`saved`], framed by [`state_format`]), the state-machine checks
+//! ([`machine`]), the typed faults and the status they map to ([`Fault`], [`Status`]), logging
+//! ([`logging`]) in the log categories every FMU declares ([`categories`]), the checks of host
+//! pointers ([`host`]), the panic guard ([`panic`]) and the tolerance on a communication point
+//! ([`time`]).
 //!
-//! A version's glue (the `fmi2` crate) adds the C types, the state machine, the instance and the
-//! exported functions, and maps [`Status`] to its own status type in one place.
+//! A version's glue (the `fmi2` and `fmi3` crates) adds what its standard makes its own: the C
+//! types, the states and per-function masks, a [`instance::Version`] naming them, the unsafe
+//! code that turns host pointers into references and calls the host's logger, and the exported
+//! functions; it maps [`Status`] to its own status type in one place.
 
 #![forbid(unsafe_code)]
 
@@ -22,7 +28,7 @@ pub mod state_format;
 pub mod time;
 pub mod variable;
 
-pub use fault::{Fault, Status};
+pub use fault::{Fault, Refusal, Status};
 pub use model::{Experiment, FmuModel, ModelFault, StepFailure};
 pub use variable::{
     Causality, DefaultExperiment, Described, Kind, ModelInfo, Start, TableRow, ValueReference,

@@ -19,10 +19,8 @@ pub trait Lifecycle: Copy + Eq + fmt::Debug + fmt::Display + Send + 'static {
     const STEP_MODE: Self;
     /// After Terminate.
     const TERMINATED: Self;
-    /// After a step the model could not complete: a state of its own (FMI 2.0's stepFailed), or
-    /// `None`: the instance stays in [`Lifecycle::STEP_MODE`] and refuses the next step (FMI
-    /// 3.0's terminateSimulation).
-    const STEP_FAILED: Option<Self>;
+    /// What follows a step the model could not complete.
+    const INCOMPLETE_STEP: IncompleteStep<Self>;
     /// After a call that returned an error.
     const AFTER_ERROR: Self;
 
@@ -36,6 +34,17 @@ pub trait Lifecycle: Copy + Eq + fmt::Debug + fmt::Display + Send + 'static {
     fn from_bit(bit: u16) -> Option<Self> {
         Self::ALL.iter().copied().find(|s| s.bit() == bit)
     }
+}
+
+/// What a version's state machine does after a step the model could not complete (the step
+/// returns Discard either way).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum IncompleteStep<S> {
+    /// A state of its own, which allows no further step (FMI 2.0's stepFailed).
+    Enter(S),
+    /// The instance stays in [`Lifecycle::STEP_MODE`] and asks to terminate (FMI 3.0's
+    /// terminateSimulation); a further step is refused, naming the functions that may follow.
+    AskToTerminate { recover: &'static str },
 }
 
 /// A C function of a version that takes an instance.

@@ -7,7 +7,7 @@ use std::fmt;
 
 use serde::Deserialize;
 
-use crate::fault::Fault;
+use crate::fault::{Fault, Refusal};
 
 /// Value reference of a variable (modelDescription.xml `valueReference`; an unsigned 32-bit
 /// integer in FMI 2.0 and 3.0 alike).
@@ -171,10 +171,7 @@ pub trait TableRow: fmt::Debug + Sync + 'static {
         Self: Sized,
     {
         if !value.is_finite() {
-            return Err(Fault::NotFinite {
-                variable: self,
-                value,
-            });
+            return Err(Fault::variable(self, Refusal::NotFinite { value }));
         }
         self.check_range(value)
     }
@@ -194,11 +191,8 @@ pub trait TableRow: fmt::Debug + Sync + 'static {
                 (None, Some(hi)) => format!("(-inf, {}]", number(hi)),
                 (None, None) => unreachable!("no limit was exceeded"),
             };
-            return Err(Fault::OutOfRange {
-                variable: self,
-                value: number(value),
-                limit,
-            });
+            let value = number(value);
+            return Err(Fault::variable(self, Refusal::OutOfRange { value, limit }));
         }
         Ok(())
     }
@@ -208,17 +202,11 @@ pub trait TableRow: fmt::Debug + Sync + 'static {
 pub trait Described: fmt::Debug + Sync {
     /// `name (vr N)` for messages.
     fn label(&self) -> String;
-    /// The FMI name of its type.
-    fn type_name(&self) -> String;
 }
 
 impl<V: TableRow> Described for V {
     fn label(&self) -> String {
         format!("{} (vr {})", self.name(), self.value_reference())
-    }
-
-    fn type_name(&self) -> String {
-        self.kind().to_string()
     }
 }
 
@@ -233,10 +221,11 @@ pub fn lookup<V: TableRow>(
             vr,
             kind: kind.to_string(),
         }),
-        Some(v) if v.kind() != kind => Err(Fault::WrongType {
-            variable: v,
-            requested: kind.to_string(),
-        }),
+        Some(v) if v.kind() != kind => {
+            let actual = v.kind().to_string();
+            let requested = kind.to_string();
+            Err(Fault::variable(v, Refusal::WrongType { actual, requested }))
+        }
         Some(v) => Ok(v),
     }
 }

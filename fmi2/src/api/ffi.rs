@@ -42,7 +42,7 @@ pub(crate) use api;
 /// and returns fmi2Error. A NULL or foreign `c` returns fmi2Error (there is no logger to tell).
 ///
 /// # Safety
-/// As [`instance_mut`].
+/// `c` is NULL or points to memory that may be read as an `Instance<M>`.
 pub unsafe fn with_instance<M: FmuModel>(
     c: fmi2Component,
     call: Call,

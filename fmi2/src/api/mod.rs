@@ -7,9 +7,9 @@
 //! then the state machine; then the shared [`Instance`] method. A refused call is logged as
 //! "function: what was wrong" and puts the instance into the error state.
 //!
-//! Files: this one (instances, lifecycle, values), [`ffi`] (host pointers into references, the
+//! Files: this one (instances, lifecycle, values), `ffi` (host pointers into references, the
 //! host's logger, the guard around every call and the table macro that writes each function),
-//! [`states`] (FMU states), [`stepping`] (fmi2DoStep, the status functions, and what this FMU
+//! `states` (FMU states), `stepping` (fmi2DoStep, the status functions, and what this FMU
 //! does not provide).
 //!
 //! # Safety
@@ -127,15 +127,11 @@ pub unsafe fn free_instance<M: FmuModel>(c: fmi2Component) {
 api! {
     /// fmi2SetDebugLogging.
     fn set_debug_logging(logging_on: fmi2Boolean, n_categories: usize, categories: *const fmi2String) = SetDebugLogging |i, call| {
-        let names = strings(categories, n_categories, "categories")?;
-        let names: Vec<&str> = names.iter().map(String::as_str).collect();
-        Ok(i.set_debug_logging(call, logging_on != 0, &names))
+        Ok(i.set_debug_logging(call, logging_on != 0, &strings(categories, n_categories, "categories")?))
     };
     /// fmi2SetupExperiment.
-    fn setup_experiment(tolerance_defined: fmi2Boolean, tolerance: fmi2Real, start_time: fmi2Real, stop_time_defined: fmi2Boolean, stop_time: fmi2Real) = SetupExperiment |i, call| {
-        i.log_call(call, || format!("toleranceDefined={tolerance_defined}, tolerance={tolerance}, startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time}"));
-        i.setup_experiment((tolerance_defined != 0).then_some(tolerance), start_time, (stop_time_defined != 0).then_some(stop_time))
-    };
+    fn setup_experiment(tolerance_defined: fmi2Boolean, tolerance: fmi2Real, start_time: fmi2Real, stop_time_defined: fmi2Boolean, stop_time: fmi2Real) = SetupExperiment |i, call|
+        i.host_experiment(call, (tolerance_defined, tolerance), start_time, (stop_time_defined, stop_time));
     /// fmi2EnterInitializationMode.
     fn enter_initialization_mode() = EnterInitializationMode |i, _call| i.enter_initialization_mode();
     /// fmi2ExitInitializationMode.

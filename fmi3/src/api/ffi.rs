@@ -43,7 +43,7 @@ pub(crate) use api;
 /// returns fmi3Error. A NULL or foreign `c` returns fmi3Error (there is no logger to tell).
 ///
 /// # Safety
-/// As [`instance_mut`].
+/// `c` is NULL or points to memory that may be read as an `Instance<M>`.
 pub unsafe fn with_instance<M: Fmi3Model>(
     c: fmi3Instance,
     call: Call,

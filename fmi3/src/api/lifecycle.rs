@@ -136,14 +136,12 @@ pub unsafe fn free_instance<M: Fmi3Model>(c: fmi3Instance) {
 api! {
     /// fmi3SetDebugLogging.
     fn set_debug_logging(logging_on: fmi3Boolean, n_categories: usize, categories: *const fmi3String) = SetDebugLogging |i, call| {
-        let names = strings(categories, n_categories, "categories[]")?;
-        let names: Vec<&str> = names.iter().map(String::as_str).collect();
-        Ok(i.set_debug_logging(call, logging_on != 0, &names))
+        Ok(i.set_debug_logging(call, logging_on != 0, &strings(categories, n_categories, "categories[]")?))
     };
-    /// fmi3EnterInitializationMode.
+    /// fmi3EnterInitializationMode: the experiment, then Initialization Mode.
     fn enter_initialization_mode(tolerance_defined: fmi3Boolean, tolerance: fmi3Float64, start_time: fmi3Float64, stop_time_defined: fmi3Boolean, stop_time: fmi3Float64) = EnterInitializationMode |i, call| {
-        i.log_call(call, || format!("toleranceDefined={tolerance_defined}, tolerance={tolerance}, startTime={start_time}, stopTimeDefined={stop_time_defined}, stopTime={stop_time}"));
-        i.enter_initialization((tolerance_defined != 0).then_some(tolerance), start_time, (stop_time_defined != 0).then_some(stop_time))
+        i.host_experiment(call, (tolerance_defined, tolerance), start_time, (stop_time_defined, stop_time))?;
+        i.enter_initialization_mode()
     };
     /// fmi3ExitInitializationMode.
     fn exit_initialization_mode() = ExitInitializationMode |i, call| i.exit_initialization_mode(call);

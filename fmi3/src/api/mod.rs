@@ -1,7 +1,7 @@
 //! The FMI 3.0 functions, generic over the model. [`crate::export_fmu!`] wraps each in a
 //! `#[no_mangle] extern "C"` function of the standard's name; tests call these directly.
 //!
-//! Files: [`ffi`] (host pointers into references, the host's logger, the guard around every call
+//! Files: `ffi` (host pointers into references, the host's logger, the guard around every call
 //! and the table macro that writes each function), `lifecycle`, `states`, `values`.
 //!
 //! Every body runs inside the shared panic guard; pointers are checked before use (NULL with a

@@ -1,7 +1,6 @@
 //! The FMI 3.0 instance: the shared [`fmu_core::instance::Instance`] told what FMI 3.0 names and
-//! requires ([`Fmi3`]), and what only FMI 3.0 has ([`Fmi3Instance`]: Configuration Mode, the
-//! experiment given with fmi3EnterInitializationMode, fmi3DoStep's report, arrays and the
-//! independent variable in fmi3GetFloat64). The C layer ([`crate::api`]) turns pointers into
+//! requires ([`Fmi3`]), and what only FMI 3.0 has ([`Fmi3Instance`]: Configuration Mode,
+//! fmi3DoStep's report, arrays and the independent variable in fmi3GetFloat64). The C layer ([`crate::api`]) turns pointers into
 //! slices, guards against panics and maps a [`Fault`] to fmi3Error plus the Terminated state.
 
 use fmu_core::{Fault, Status};
@@ -40,7 +39,6 @@ impl fmu_core::instance::Version for Fmi3 {
     const INSTANCE_TAG: u64 = INSTANCE_MAGIC;
     const AFTER_ERROR_NOTE: &'static str =
         " (the instance is now in state Terminated; fmi3SetFMUState or fmi3Reset recover it)";
-    const RECOVER: &'static str = "fmi3Terminate, fmi3SetFMUState or fmi3Reset";
     const N_VALUES: &'static str = "nValues";
     const SETUP_EXPERIMENT: Call = Call::EnterInitializationMode;
     const VALUES: &'static str = "values";
@@ -76,13 +74,6 @@ pub trait Fmi3Instance {
     fn enter_configuration_mode(&mut self) -> Result<Status, Fault>;
     /// fmi3ExitConfigurationMode: array sizes follow the structural parameters from now on.
     fn exit_configuration_mode(&mut self) -> Result<Status, Fault>;
-    /// fmi3EnterInitializationMode with its experiment.
-    fn enter_initialization(
-        &mut self,
-        tolerance: Option<f64>,
-        start_time: f64,
-        stop_time: Option<f64>,
-    ) -> Result<Status, Fault>;
     /// fmi3DoStep: the shared step, and what it reports (never an event nor an early return).
     fn step(&mut self, current: f64, step: f64) -> Result<StepReport, Fault>;
     /// fmi3GetFloat64: arrays write all their elements, in order; the independent variable is
@@ -109,16 +100,6 @@ impl<M: Fmi3Model> Fmi3Instance for Instance<M> {
         self.core.state = MachineState::Instantiated;
         self.core.dirty = true;
         Ok(Status::Ok)
-    }
-
-    fn enter_initialization(
-        &mut self,
-        tolerance: Option<f64>,
-        start_time: f64,
-        stop_time: Option<f64>,
-    ) -> Result<Status, Fault> {
-        self.setup_experiment(tolerance, start_time, stop_time)?;
-        self.enter_initialization_mode()
     }
 
     fn step(&mut self, current: f64, step: f64) -> Result<StepReport, Fault> {

@@ -140,9 +140,24 @@ fn new_instance() -> Instance<Fake> {
     Instance::new(Logger::new(sink, "fake", false))
 }
 
+/// fmi3SetUInt64 of the structural parameter `size`.
+fn set_size(i: &mut Instance<Fake>, size: u64) -> Result<Status, Fault> {
+    let call = Call::Set("UInt64");
+    let values = (&[SIZE][..], &[size][..]);
+    i.set_scalars(
+        call,
+        &VARIABLES,
+        values,
+        Kind::UInt64,
+        check_uint64,
+        write_uint64,
+    )
+}
+
 fn initialized() -> Instance<Fake> {
     let mut i = new_instance();
-    i.enter_initialization(None, 0.0, None).unwrap();
+    i.setup_experiment(None, 0.0, None).unwrap();
+    i.enter_initialization_mode().unwrap();
     i.exit_initialization_mode(Call::ExitInitializationMode)
         .unwrap();
     i
@@ -183,41 +198,19 @@ fn an_incomplete_step_is_a_discard_that_asks_to_terminate() {
 #[test]
 fn array_sizes_follow_the_structural_parameter() {
     let mut i = new_instance();
-    assert!(
-        i.set_scalars(
-            Call::Set("UInt64"),
-            &VARIABLES,
-            (&[SIZE], &[3]),
-            Kind::UInt64,
-            check_uint64,
-            write_uint64
-        )
-        .is_err(),
-        "only in Configuration Mode"
-    );
+    assert!(set_size(&mut i, 3).is_err(), "only in Configuration Mode");
     i.enter_configuration_mode().unwrap();
     assert!(matches!(
-        i.set_scalars(
-            Call::Set("UInt64"),
-            &VARIABLES,
-            (&[SIZE], &[5]),
-            Kind::UInt64,
-            check_uint64,
-            write_uint64
-        ),
-        Err(Fault::OutOfRange { .. })
+        set_size(&mut i, 5),
+        Err(Fault::Variable {
+            refusal: fmu_core::Refusal::OutOfRange { .. },
+            ..
+        })
     ));
-    i.set_scalars(
-        Call::Set("UInt64"),
-        &VARIABLES,
-        (&[SIZE], &[3]),
-        Kind::UInt64,
-        check_uint64,
-        write_uint64,
-    )
-    .unwrap();
+    set_size(&mut i, 3).unwrap();
     i.exit_configuration_mode().unwrap();
-    i.enter_initialization(None, 0.0, None).unwrap();
+    i.setup_experiment(None, 0.0, None).unwrap();
+    i.enter_initialization_mode().unwrap();
     i.exit_initialization_mode(Call::ExitInitializationMode)
         .unwrap();
     i.step(0.0, 0.5).unwrap();

@@ -4,7 +4,7 @@
 //! model's Real, Integer and Boolean values.
 
 use fmu_core::model::all_or_nothing;
-use fmu_core::{Fault, FmuModel, ModelFault, Status, TableRow};
+use fmu_core::{Fault, FmuModel, ModelFault, Refusal, Status, TableRow};
 
 use super::Instance;
 use crate::model::Fmi3Model;
@@ -66,10 +66,9 @@ pub fn check_int32(v: &'static Variable, x: i32) -> Result<(), Fault> {
 
 /// fmi3SetUInt64's check: inside the model's Integer, then inside min/max.
 pub fn check_uint64(v: &'static Variable, x: u64) -> Result<(), Fault> {
-    let as_integer = i32::try_from(x).map_err(|_| Fault::OutOfRange {
-        variable: v,
-        value: x.to_string(),
-        limit: format!("[0, {}]", i32::MAX),
+    let as_integer = i32::try_from(x).map_err(|_| {
+        let (value, limit) = (x.to_string(), format!("[0, {}]", i32::MAX));
+        Fault::variable(v, Refusal::OutOfRange { value, limit })
     })?;
     v.check_range(f64::from(as_integer))
 }
