@@ -34,147 +34,121 @@ pub enum LocationChoice {
     Ball,
 }
 
-/// Every parameter and input of MODEL.md section 1 in user units; unset = file or default.
-///
-/// A `--params` TOML file uses the same names with underscores, e.g. `speed_rpm = 1797`,
-/// `defect_width_mm = 0.1778`, `ball_count = 9`, `solver = "newmark"`.
-#[derive(Args, Clone, Debug, Default, Deserialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct BearingOptions {
-    /// TOML file of parameters (keys as these options, underscores); options override it.
-    #[arg(long, value_name = "FILE.toml")]
-    #[serde(skip)]
-    pub params: Option<PathBuf>,
+/// Declares [`BearingOptions`] from one table, `name: type [clap arguments],` under each
+/// option's doc comment: every field is an `Option` (unset: the `--params` file's value, else the
+/// default), and [`BearingOptions::or`] merges two sets field by field.
+macro_rules! bearing_options {
+    ($($(#[$doc:meta])* $field:ident: $ty:ty [$($arg:tt)*],)*) => {
+        /// Every parameter and input of MODEL.md section 1 in user units; unset = file or default.
+        ///
+        /// A `--params` TOML file uses the same names with underscores, e.g. `speed_rpm = 1797`,
+        /// `defect_width_mm = 0.1778`, `ball_count = 9`, `solver = "newmark"`.
+        #[derive(Args, Clone, Debug, Default, Deserialize, PartialEq)]
+        #[serde(deny_unknown_fields)]
+        pub struct BearingOptions {
+            /// TOML file of parameters (keys as these options, underscores); options override it.
+            #[arg(long, value_name = "FILE.toml")]
+            #[serde(skip)]
+            pub params: Option<PathBuf>,
+            $($(#[$doc])* #[arg($($arg)*)] pub $field: Option<$ty>,)*
+        }
 
-    /// Shaft (inner ring) speed [rpm]; negative = reverse. Default 1797.
-    #[arg(
-        long = "speed-rpm",
-        visible_alias = "rpm",
-        allow_negative_numbers = true
-    )]
-    pub speed_rpm: Option<f64>,
-    /// Circumferential defect width W [mm]; 0 = healthy. Default 0.1778.
-    #[arg(long)]
-    pub defect_width_mm: Option<f64>,
-    /// External radial load F_x [N]. Default 300.
-    #[arg(long, allow_negative_numbers = true)]
-    pub load_x: Option<f64>,
-    /// External radial load F_y [N]. Default 0.
-    #[arg(long, allow_negative_numbers = true)]
-    pub load_y: Option<f64>,
-
-    /// Number of balls Z (3..=64). Default 9.
-    #[arg(long)]
-    pub ball_count: Option<u32>,
-    /// Ball diameter d [mm]. Default 8.0.
-    #[arg(long)]
-    pub ball_diameter_mm: Option<f64>,
-    /// Pitch diameter d_m [mm]. Default 38.5.
-    #[arg(long)]
-    pub pitch_diameter_mm: Option<f64>,
-    /// Bore diameter d_b [mm] (only for --paper-defect-angle). Default 25.0.
-    #[arg(long)]
-    pub bore_diameter_mm: Option<f64>,
-    /// Contact angle α [degrees]. Default 0.
-    #[arg(long)]
-    pub contact_angle_deg: Option<f64>,
-    /// Radial clearance C_r [µm]. Default 20.
-    #[arg(long)]
-    pub radial_clearance_um: Option<f64>,
-    /// Inner groove radius / ball diameter [-]. Default 0.52.
-    #[arg(long)]
-    pub groove_conformity_inner: Option<f64>,
-    /// Outer groove radius / ball diameter [-]. Default 0.52.
-    #[arg(long)]
-    pub groove_conformity_outer: Option<f64>,
-    /// Effective ball stiffness K [N/m^1.5] instead of the Hertz value; 0 = Hertz. Default 0.
-    #[arg(long)]
-    pub contact_stiffness: Option<f64>,
-    /// Inner ring + shaft share M [kg]. Default 1.0.
-    #[arg(long)]
-    pub inner_ring_mass_kg: Option<f64>,
-    /// Equivalent damping C [N·s/m]. Default 200.
-    #[arg(long)]
-    pub damping: Option<f64>,
-    /// Inner ring mass eccentricity e [µm]. Default 5.
-    #[arg(long)]
-    pub eccentricity_um: Option<f64>,
-    /// Defect depth H_d [mm]. Default 0.2794.
-    #[arg(long)]
-    pub defect_depth_mm: Option<f64>,
-    /// Angle of the defect's leading edge at start θ_f0 [degrees]. Default 0.
-    #[arg(long, allow_negative_numbers = true)]
-    pub defect_start_angle_deg: Option<f64>,
-    /// Angle of ball 1 at start θ_b0 [degrees]. Default 0.
-    #[arg(long, allow_negative_numbers = true)]
-    pub ball_start_angle_deg: Option<f64>,
-    /// Use the paper's defect angle 2W/d_b instead of the raceway arc. Default false.
-    #[arg(long, num_args = 0..=1, default_missing_value = "true", value_name = "BOOL")]
-    pub paper_defect_angle: Option<bool>,
-    /// Start from the static equilibrium (true) or from x = y = 0 as the paper (false).
-    /// Default true.
-    #[arg(long, num_args = 0..=1, default_missing_value = "true", value_name = "BOOL")]
-    pub start_at_equilibrium: Option<bool>,
-
-    /// Where the defect is (MODEL.md 13.1): inner, outer or ball. Default inner.
-    #[arg(long, value_enum)]
-    pub defect_location: Option<LocationChoice>,
-    /// Centre of an outer-race defect θ_o [degrees]; 0 = the load zone of a load along +x.
-    /// Default 0.
-    #[arg(long, allow_negative_numbers = true)]
-    pub outer_defect_angle_deg: Option<f64>,
-    /// Spin angle of a ball defect at start [degrees]. Default 0.
-    #[arg(long, allow_negative_numbers = true)]
-    pub ball_defect_start_angle_deg: Option<f64>,
-    /// Model the pedestal and the accelerometer (MODEL.md 13.2). Default false.
-    #[arg(long, num_args = 0..=1, default_missing_value = "true", value_name = "BOOL")]
-    pub housing: Option<bool>,
-    /// Pedestal mass M_p [kg]. Default 5.
-    #[arg(long)]
-    pub housing_mass_kg: Option<f64>,
-    /// Pedestal stiffness k_p [N/m]. Default 1.5e7.
-    #[arg(long)]
-    pub housing_stiffness: Option<f64>,
-    /// Pedestal damping c_p [N·s/m]. Default 2000.
-    #[arg(long)]
-    pub housing_damping: Option<f64>,
-    /// Accelerometer resonance f_s [Hz]. Default 3500.
-    #[arg(long)]
-    pub sensor_frequency: Option<f64>,
-    /// Accelerometer resonance damping ratio ζ_s [-]. Default 0.05.
-    #[arg(long)]
-    pub sensor_damping_ratio: Option<f64>,
-    /// Sensor axis ψ from +x [degrees]. Default 0.
-    #[arg(long, allow_negative_numbers = true)]
-    pub sensor_direction_deg: Option<f64>,
-    /// Ball spacing wander, std as a fraction of the spacing (MODEL.md 13.3) [-]. Default 0.
-    #[arg(long)]
-    pub slip: Option<f64>,
-    /// Seed of the slip and noise sequences. Default 0.
-    #[arg(long)]
-    pub seed: Option<u64>,
-    /// White noise on the sensor acceleration [m/s² RMS] (MODEL.md 13.4). Default 0.
-    #[arg(long)]
-    pub sensor_noise: Option<f64>,
-
-    /// Integrator. Default adaptive.
-    #[arg(long, value_enum)]
-    pub solver: Option<SolverChoice>,
-    /// Relative tolerance of the adaptive solver [-]. Default 1e-6.
-    #[arg(long)]
-    pub tolerance: Option<f64>,
-    /// Fixed step of Newmark-β [s]. Default 1e-6.
-    #[arg(long)]
-    pub newmark_step: Option<f64>,
-}
-
-macro_rules! merge_fields {
-    ($cli:expr, $file:expr, $($field:ident),* $(,)?) => {
-        BearingOptions {
-            params: $cli.params.clone(),
-            $($field: $cli.$field.or($file.$field),)*
+        impl BearingOptions {
+            /// Each value of `self` where set, else the one of `fallback`; `params` of `self`.
+            fn or(&self, fallback: BearingOptions) -> BearingOptions {
+                BearingOptions {
+                    params: self.params.clone(),
+                    $($field: self.$field.or(fallback.$field),)*
+                }
+            }
         }
     };
+}
+
+bearing_options! {
+    /// Shaft (inner ring) speed [rpm]; negative = reverse. Default 1797.
+    speed_rpm: f64 [long = "speed-rpm", visible_alias = "rpm", allow_negative_numbers = true],
+    /// Circumferential defect width W [mm]; 0 = healthy. Default 0.1778.
+    defect_width_mm: f64 [long],
+    /// External radial load F_x [N]. Default 300.
+    load_x: f64 [long, allow_negative_numbers = true],
+    /// External radial load F_y [N]. Default 0.
+    load_y: f64 [long, allow_negative_numbers = true],
+
+    /// Number of balls Z (3..=64). Default 9.
+    ball_count: u32 [long],
+    /// Ball diameter d [mm]. Default 8.0.
+    ball_diameter_mm: f64 [long],
+    /// Pitch diameter d_m [mm]. Default 38.5.
+    pitch_diameter_mm: f64 [long],
+    /// Bore diameter d_b [mm] (only for --paper-defect-angle). Default 25.0.
+    bore_diameter_mm: f64 [long],
+    /// Contact angle α [degrees]. Default 0.
+    contact_angle_deg: f64 [long],
+    /// Radial clearance C_r [µm]. Default 20.
+    radial_clearance_um: f64 [long],
+    /// Inner groove radius / ball diameter [-]. Default 0.52.
+    groove_conformity_inner: f64 [long],
+    /// Outer groove radius / ball diameter [-]. Default 0.52.
+    groove_conformity_outer: f64 [long],
+    /// Effective ball stiffness K [N/m^1.5] instead of the Hertz value; 0 = Hertz. Default 0.
+    contact_stiffness: f64 [long],
+    /// Inner ring + shaft share M [kg]. Default 1.0.
+    inner_ring_mass_kg: f64 [long],
+    /// Equivalent damping C [N·s/m]. Default 200.
+    damping: f64 [long],
+    /// Inner ring mass eccentricity e [µm]. Default 5.
+    eccentricity_um: f64 [long],
+    /// Defect depth H_d [mm]. Default 0.2794.
+    defect_depth_mm: f64 [long],
+    /// Angle of the defect's leading edge at start θ_f0 [degrees]. Default 0.
+    defect_start_angle_deg: f64 [long, allow_negative_numbers = true],
+    /// Angle of ball 1 at start θ_b0 [degrees]. Default 0.
+    ball_start_angle_deg: f64 [long, allow_negative_numbers = true],
+    /// Use the paper's defect angle 2W/d_b instead of the raceway arc. Default false.
+    paper_defect_angle: bool [
+        long, num_args = 0..=1, default_missing_value = "true", value_name = "BOOL",
+    ],
+    /// Start from the static equilibrium (true) or from x = y = 0 as the paper (false).
+    /// Default true.
+    start_at_equilibrium: bool [
+        long, num_args = 0..=1, default_missing_value = "true", value_name = "BOOL",
+    ],
+
+    /// Where the defect is (MODEL.md 13.1): inner, outer or ball. Default inner.
+    defect_location: LocationChoice [long, value_enum],
+    /// Centre of an outer-race defect θ_o [degrees]; 0 = the load zone of a load along +x.
+    /// Default 0.
+    outer_defect_angle_deg: f64 [long, allow_negative_numbers = true],
+    /// Spin angle of a ball defect at start [degrees]. Default 0.
+    ball_defect_start_angle_deg: f64 [long, allow_negative_numbers = true],
+    /// Model the pedestal and the accelerometer (MODEL.md 13.2). Default false.
+    housing: bool [long, num_args = 0..=1, default_missing_value = "true", value_name = "BOOL"],
+    /// Pedestal mass M_p [kg]. Default 5.
+    housing_mass_kg: f64 [long],
+    /// Pedestal stiffness k_p [N/m]. Default 1.5e7.
+    housing_stiffness: f64 [long],
+    /// Pedestal damping c_p [N·s/m]. Default 2000.
+    housing_damping: f64 [long],
+    /// Accelerometer resonance f_s [Hz]. Default 3500.
+    sensor_frequency: f64 [long],
+    /// Accelerometer resonance damping ratio ζ_s [-]. Default 0.05.
+    sensor_damping_ratio: f64 [long],
+    /// Sensor axis ψ from +x [degrees]. Default 0.
+    sensor_direction_deg: f64 [long, allow_negative_numbers = true],
+    /// Ball spacing wander, std as a fraction of the spacing (MODEL.md 13.3) [-]. Default 0.
+    slip: f64 [long],
+    /// Seed of the slip and noise sequences. Default 0.
+    seed: u64 [long],
+    /// White noise on the sensor acceleration [m/s² RMS] (MODEL.md 13.4). Default 0.
+    sensor_noise: f64 [long],
+
+    /// Integrator. Default adaptive.
+    solver: SolverChoice [long, value_enum],
+    /// Relative tolerance of the adaptive solver [-]. Default 1e-6.
+    tolerance: f64 [long],
+    /// Fixed step of Newmark-β [s]. Default 1e-6.
+    newmark_step: f64 [long],
 }
 
 /// The model's inputs and settings a set of options describes.
@@ -207,47 +181,7 @@ impl BearingOptions {
             Some(path) => BearingOptions::from_toml_file(path)?,
             None => BearingOptions::default(),
         };
-        Ok(merge_fields!(
-            self,
-            file,
-            speed_rpm,
-            defect_width_mm,
-            load_x,
-            load_y,
-            ball_count,
-            ball_diameter_mm,
-            pitch_diameter_mm,
-            bore_diameter_mm,
-            contact_angle_deg,
-            radial_clearance_um,
-            groove_conformity_inner,
-            groove_conformity_outer,
-            contact_stiffness,
-            inner_ring_mass_kg,
-            damping,
-            eccentricity_um,
-            defect_depth_mm,
-            defect_start_angle_deg,
-            ball_start_angle_deg,
-            paper_defect_angle,
-            defect_location,
-            outer_defect_angle_deg,
-            ball_defect_start_angle_deg,
-            housing,
-            housing_mass_kg,
-            housing_stiffness,
-            housing_damping,
-            sensor_frequency,
-            sensor_damping_ratio,
-            sensor_direction_deg,
-            slip,
-            seed,
-            sensor_noise,
-            start_at_equilibrium,
-            solver,
-            tolerance,
-            newmark_step,
-        ))
+        Ok(self.or(file))
     }
 
     /// SI model parameters, inputs and settings (after [`BearingOptions::resolved`]), validated.
