@@ -23,7 +23,11 @@ from fmpy.fmi2 import (
 )
 from fmpy import calloc, free
 
+import system_runner
+
 ROOT = pathlib.Path(__file__).resolve().parents[2]
+# Where `cargo run -p bearing-packaging` writes the FMUs and the .ssp.
+FMU_DIR = ROOT / "target" / "fmu"
 DT = 1.0 / 12000.0
 
 # MODEL.md section 12, in the order of modelDescription.xml.
@@ -38,7 +42,7 @@ INPUTS = ["load_x", "load_y", "shaft_speed", "defect_width"]
 def built(variable, name, command="cargo run -p bearing-packaging"):
     """target/fmu/<name>, or the file the environment variable names; fails the test with the
     command that builds it when it is missing."""
-    path = pathlib.Path(os.environ.get(variable, ROOT / "target" / "fmu" / name))
+    path = pathlib.Path(os.environ.get(variable, FMU_DIR / name))
     if not path.is_file():
         pytest.fail(f"{path} not found: build it with `{command}` (scripts/test.sh does)")
     return str(path)
@@ -227,6 +231,17 @@ def bearing_equilibrium(bearing_fmu, load_x, load_y):
 STATIC = {"rotor.unbalance_mass": 0.0, "bearing.defect_width": 0.0, "rotor.static_load_y": -150.0,
           # both start away from equilibrium: the ring at the centre, the disk on the journal
           "bearing.start_at_equilibrium": False, "rotor.start_at_equilibrium": False}
+
+
+@pytest.fixture(scope="session")
+def ssp_path():
+    return built("BEARING_ROTOR_SSP", "bearing_rotor.ssp", "cargo run -p bearing-packaging -- system")
+
+
+@pytest.fixture(scope="session")
+def system(ssp_path):
+    """bearing_rotor.ssp read and checked by the example's runner."""
+    return system_runner.load_system(ssp_path)
 
 
 # At rest: the static load alone.

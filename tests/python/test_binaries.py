@@ -16,8 +16,8 @@ import zipfile
 import pytest
 from fmpy import read_model_description
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
-FMU_DIR = ROOT / "target" / "fmu"
+from conftest import FMU_DIR
+
 GLIBC_BASELINE = (2, 17)  # manylinux2014
 
 # The 34 functions of the FMI 2.0 Co-Simulation API (fmi2Functions.h): 25 common, 9 for CS.

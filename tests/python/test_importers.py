@@ -11,7 +11,6 @@ requirements.txt. docs/TOOLCHAINS.md has the figures these tests print (`-s`).
 Adding an FMU to every check is one entry in FMUS.
 """
 
-import os
 import pathlib
 import re
 import subprocess
@@ -24,11 +23,9 @@ from fmpy.validation import validate_fmu
 
 import importers
 import system_runner
-from conftest import (INPUTS, OUTPUTS, STATIC_AT_REST, STATIC_RECORD, assert_settled_at_the_bearings_equilibrium,
+from conftest import (FMU_DIR, INPUTS, OUTPUTS, ROOT, STATIC_AT_REST, STATIC_RECORD, assert_settled_at_the_bearings_equilibrium,
                       envelope_spectrum, relative_difference, with_ssd)
 
-ROOT = pathlib.Path(__file__).resolve().parents[2]
-FMU_DIR = ROOT / "target" / "fmu"
 
 # Every packaged FMU of the bearing (built by `cargo run -p bearing-packaging`).
 FMUS = {
@@ -132,14 +129,6 @@ def test_plain_fmpy_simulate_on_the_command_line_samples_at_12_khz(fmu, tmp_path
 
 
 # --- bearing_rotor.ssp -------------------------------------------------------------------------------
-
-
-@pytest.fixture(scope="module")
-def system():
-    path = pathlib.Path(os.environ.get("BEARING_ROTOR_SSP", FMU_DIR / "bearing_rotor.ssp"))
-    if not path.is_file():
-        pytest.fail(f"{path} not found: build it with `cargo run -p bearing-packaging -- system` (scripts/test.sh does)")
-    return system_runner.load_system(str(path))
 
 
 SSP_IMPORTERS = list(importers.SSP_IMPORTERS)

@@ -20,22 +20,12 @@ from fmpy.ssp.ssd import read_ssd
 from fmpy.validation import validate_fmu
 
 import system_runner
-from conftest import (STATIC, STATIC_AT_REST, STATIC_RECORD, assert_settled_at_the_bearings_equilibrium, built,
+from conftest import (STATIC, STATIC_AT_REST, STATIC_RECORD, assert_settled_at_the_bearings_equilibrium,
                       envelope_spectrum, relative_difference, with_ssd)
 from system_runner import WiringError
 
 CWRU_SPEED = 1797.0 * np.pi / 30.0  # rad/s
 FS = 12000.0  # Hz, the CWRU sampling rate
-
-
-@pytest.fixture(scope="session")
-def ssp_path():
-    return built("BEARING_ROTOR_SSP", "bearing_rotor.ssp", "cargo run -p bearing-packaging -- system")
-
-
-@pytest.fixture(scope="session")
-def system(ssp_path):
-    return system_runner.load_system(ssp_path)
 
 
 @pytest.fixture(scope="session")
