@@ -11,6 +11,7 @@ use crate::fault::{Fault, Status};
 use crate::logging::{LogSink, Logger};
 use crate::machine::{Function, IncompleteStep, Lifecycle};
 use crate::model::{Experiment, FmuModel, ModelFault};
+use crate::panic::guard;
 use crate::time::{communication_tolerance, StepGrid};
 use crate::variable::{lookup, TableRow, ValueReference};
 
@@ -71,6 +72,38 @@ pub fn check_identity<V: Version>(
         )),
         Some(_) => Ok(()),
     }
+}
+
+/// The guard every exported function of a glue runs in: finds the instance (`find`, the glue's
+/// check of the host's handle), checks the state machine, runs `body`. A fault or a panic is
+/// logged with the function's name, leaves the instance in the version's state after an error
+/// and returns Error; no instance (a NULL or foreign handle) returns Error, with no logger to
+/// tell.
+pub fn run<'a, V: Version, M: FmuModel>(
+    find: impl Fn() -> Option<&'a mut Instance<V, M>>,
+    call: V::Call,
+    body: impl FnOnce(&mut Instance<V, M>) -> Result<Status, Fault>,
+) -> Status {
+    guard(
+        |message| {
+            if let Some(instance) = find() {
+                instance.fail(call, &Fault::Panic(message));
+            }
+            Status::Error
+        },
+        || {
+            let Some(instance) = find() else {
+                return Status::Error;
+            };
+            match instance.check_state(call).and_then(|()| body(instance)) {
+                Ok(status) => status,
+                Err(fault) => {
+                    instance.fail(call, &fault);
+                    fault.status()
+                }
+            }
+        },
+    )
 }
 
 /// Everything an FMU state saves: the lifecycle state, the model and the time keeping.

@@ -10,7 +10,6 @@ use fmu_core::categories::LogCategory;
 use fmu_core::host::{check_array, check_pointer};
 use fmu_core::logging::{c_string, LogSink};
 use fmu_core::machine::Function;
-use fmu_core::panic::guard;
 use fmu_core::{Fault, FmuModel, Status};
 
 use crate::instance::{Core, Instance, INSTANCE_MAGIC};
@@ -37,9 +36,8 @@ macro_rules! api {
 }
 pub(crate) use api;
 
-/// Runs `body` for the instance behind `c` inside the panic guard, after the state-machine check.
-/// A fault or a panic is logged with the function's name, puts the instance into the error state
-/// and returns fmi2Error. A NULL or foreign `c` returns fmi2Error (there is no logger to tell).
+/// Runs `body` for the instance behind `c` in the shared guard ([`fmu_core::instance::run`]:
+/// the panic guard, the state-machine check, a refused call logged and returned as Error).
 ///
 /// # Safety
 /// `c` is NULL or points to memory that may be read as an `Instance<M>`.
@@ -48,28 +46,9 @@ pub unsafe fn with_instance<M: FmuModel>(
     call: Call,
     body: impl FnOnce(&mut Instance<M>) -> Result<Status, Fault>,
 ) -> fmi2Status {
-    guard(
-        |message| {
-            // SAFETY: as the caller guarantees; the borrow of the panicked body has ended.
-            if let Some(instance) = unsafe { instance_mut::<M>(c) } {
-                instance.fail(call, &Fault::Panic(message));
-            }
-            fmi2Status::fmi2Error
-        },
-        || {
-            // SAFETY: as the caller guarantees.
-            let Some(instance) = (unsafe { instance_mut::<M>(c) }) else {
-                return fmi2Status::fmi2Error;
-            };
-            match instance.check_state(call).and_then(|()| body(instance)) {
-                Ok(status) => status.into(),
-                Err(fault) => {
-                    instance.fail(call, &fault);
-                    fault.status().into()
-                }
-            }
-        },
-    )
+    // SAFETY: as the caller guarantees; after a panic the guard looks the instance up again only
+    // when the body's borrow has ended.
+    fmu_core::instance::run(|| unsafe { instance_mut::<M>(c) }, call, body).into()
 }
 
 /// The value behind `p` if it starts with the tag `tag` (`repr(C)`, tag first): NULL,
