@@ -168,21 +168,22 @@ pub(super) unsafe fn saved<'a, M: FmuModel>(
         })
 }
 
-/// Keeps `core` in the FMU state `*state`: a new one when it is NULL, else overwritten in place.
+/// Keeps the core `save` returns in the FMU state `*state`: a new one when it is NULL, else the
+/// given one overwritten in place; `save` runs only once `*state` passed its checks.
 ///
 /// # Safety
 /// `state` is NULL or points to a writable fmi2FMUstate that is NULL or one of this FMU's.
 pub(super) unsafe fn keep<M: FmuModel>(
     state: *mut fmi2FMUstate,
-    core: Core<M>,
+    save: impl FnOnce() -> Core<M>,
 ) -> Result<Status, Fault> {
     // SAFETY: as the caller guarantees.
     let slot = unsafe { out(state, "FMUstate") }?;
     if slot.is_null() {
-        *slot = Box::into_raw(Box::new(SavedState::<M>::new(M::info().guid, core))).cast();
+        *slot = Box::into_raw(Box::new(SavedState::<M>::new(M::info().guid, save()))).cast();
     } else {
         // SAFETY: as the caller guarantees.
-        unsafe { saved::<M>(*slot, "*FMUstate") }?.core = core;
+        unsafe { saved::<M>(*slot, "*FMUstate") }?.core = save();
     }
     Ok(Status::Ok)
 }

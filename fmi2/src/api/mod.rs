@@ -161,13 +161,15 @@ api! {
         i.set_scalars(call, M::info().variables, (slice(vr, nvr, "vr[]")?, slice(value, nvr, "value[]")?), Kind::Boolean, |_, _| Ok(()), set_booleans);
     /// fmi2GetString: this FMU has no String variables, so every reference is refused.
     fn get_string(vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) = GetString |_i, _call| {
+        let vrs = slice(vr, nvr, "vr[]")?;
         slice_mut(value, nvr, "value[]")?;
-        no_string_variables::<M>(slice(vr, nvr, "vr[]")?)
+        no_string_variables::<M>(vrs)
     };
     /// fmi2SetString: as [`get_string`].
     fn set_string(vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) = SetString |_i, _call| {
+        let vrs = slice(vr, nvr, "vr[]")?;
         slice(value, nvr, "value[]")?;
-        no_string_variables::<M>(slice(vr, nvr, "vr[]")?)
+        no_string_variables::<M>(vrs)
     };
 }
 

@@ -10,14 +10,15 @@ use crate::types::*;
 
 api! {
     /// fmi2GetFMUstate: a new state, or the given one overwritten in place.
-    fn get_fmu_state(state: *mut fmi2FMUstate) = GetFMUstate |i, call| keep::<M>(state, i.save(call));
+    fn get_fmu_state(state: *mut fmi2FMUstate) = GetFMUstate |i, call| keep::<M>(state, || i.save(call));
     /// fmi2SetFMUstate: restores values, time and lifecycle state (also the way out of the error state).
     fn set_fmu_state(state: fmi2FMUstate) = SetFMUstate |i, call| i.restore(call, saved::<M>(state, "FMUstate")?);
     /// fmi2FreeFMUstate: `*state == NULL` is ignored; `*state` is set to NULL.
     fn free_fmu_state(state: *mut fmi2FMUstate) = FreeFMUstate |_i, _call| free_state::<M>(state);
     /// fmi2SerializedFMUstateSize.
     fn serialized_fmu_state_size(state: fmi2FMUstate, size: *mut usize) = SerializedFMUstateSize |_i, _call| {
-        *out(size, "size")? = serialize(&saved::<M>(state, "FMUstate")?.core)?.len();
+        let size = out(size, "size")?;
+        *size = serialize(&saved::<M>(state, "FMUstate")?.core)?.len();
         Ok(Status::Ok)
     };
     /// fmi2SerializeFMUstate: `size` must be what fmi2SerializedFMUstateSize returned.
@@ -31,6 +32,6 @@ api! {
     fn de_serialize_fmu_state(serialized_state: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) = DeSerializeFMUstate |_i, _call| {
         out(state, "FMUstate")?;
         let core = deserialize::<M>(slice(serialized_state.cast::<u8>(), size, "serializedState")?)?;
-        keep::<M>(state, core)
+        keep::<M>(state, || core)
     };
 }

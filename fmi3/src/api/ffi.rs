@@ -173,25 +173,23 @@ pub(super) unsafe fn saved<'a, M: Fmi3Model>(
         })
 }
 
-/// Keeps `core` in the FMU state `*state`: a new one when it is NULL, else overwritten in place.
+/// Keeps the core `save` returns in the FMU state `*state`: a new one when it is NULL, else the
+/// given one overwritten in place; `save` runs only once `*state` passed its checks.
 ///
 /// # Safety
 /// `state` is NULL or points to a writable fmi3FMUState that is NULL or one of this FMU's.
 pub(super) unsafe fn keep<M: Fmi3Model>(
     state: *mut fmi3FMUState,
-    core: Core<M>,
+    save: impl FnOnce() -> Core<M>,
 ) -> Result<Status, Fault> {
     // SAFETY: as the caller guarantees.
     let slot = unsafe { out(state, "FMUState") }?;
     if slot.is_null() {
-        *slot = Box::into_raw(Box::new(SavedState::<M>::new(
-            M::info3().instantiation_token,
-            core,
-        )))
-        .cast();
+        let token = M::info3().instantiation_token;
+        *slot = Box::into_raw(Box::new(SavedState::<M>::new(token, save()))).cast();
     } else {
         // SAFETY: as the caller guarantees.
-        unsafe { saved::<M>(*slot, "*FMUState") }?.core = core;
+        unsafe { saved::<M>(*slot, "*FMUState") }?.core = save();
     }
     Ok(Status::Ok)
 }

@@ -9,7 +9,7 @@ use crate::types::*;
 
 api! {
     /// fmi3GetFMUState: a new state, or the given one overwritten in place.
-    fn get_fmu_state(state: *mut fmi3FMUState) = GetFMUState |i, call| keep::<M>(state, i.save(call));
+    fn get_fmu_state(state: *mut fmi3FMUState) = GetFMUState |i, call| keep::<M>(state, || i.save(call));
     /// fmi3SetFMUState: restores values, time and lifecycle state (also the way back after an error).
     fn set_fmu_state(state: fmi3FMUState) = SetFMUState |i, call| i.restore(call, saved::<M>(state, "FMUState")?);
     /// fmi3FreeFMUState: `*state == NULL` is ignored; `*state` is set to NULL.
@@ -17,7 +17,8 @@ api! {
     /// fmi3SerializedFMUStateSize.
     fn serialized_fmu_state_size(state: fmi3FMUState, size: *mut usize) = SerializedFMUStateSize |_i, _call| {
         let token = M::info3().instantiation_token;
-        *out(size, "size")? = serialize::<Fmi3, M>(token, &saved::<M>(state, "FMUState")?.core)?.len();
+        let size = out(size, "size")?;
+        *size = serialize::<Fmi3, M>(token, &saved::<M>(state, "FMUState")?.core)?.len();
         Ok(Status::Ok)
     };
     /// fmi3SerializeFMUState: `size` must be what fmi3SerializedFMUStateSize returned.
@@ -32,6 +33,7 @@ api! {
     fn deserialize_fmu_state(serialized_state: *const fmi3Byte, size: usize, state: *mut fmi3FMUState) = DeserializeFMUState |_i, _call| {
         out(state, "FMUState")?;
         let token = M::info3().instantiation_token;
-        keep::<M>(state, deserialize::<Fmi3, M>(token, slice(serialized_state, size, "serializedState")?)?)
+        let core = deserialize::<Fmi3, M>(token, slice(serialized_state, size, "serializedState")?)?;
+        keep::<M>(state, || core)
     };
 }
