@@ -392,24 +392,64 @@ impl BearingModel {
         x: f64,
         y: f64,
     ) -> [f64; 2] {
-        let (k, clearance) = (self.stiffness, self.params.radial_clearance);
         let (along, across) = to_cage_frame(o, x, y);
         let z = self.params.ball_count as usize;
         let healthy = self.defect.is_healthy();
-        let (mut f_along, mut f_across) = (0.0, 0.0);
-        for i in 0..z {
+        let race = !matches!(self.params.defect_location, DefectLocation::Ball);
+        let (along2, across2) = (f64x2::splat(along), f64x2::splat(across));
+        let clearance = f64x2::splat(self.params.radial_clearance);
+        let (k, phase) = (f64x2::splat(self.stiffness), f64x2::splat(o.defect_delta));
+        // `slipped_excitation`'s test for a ball too far from the defect to reach it.
+        let reach = segment.max_deviation + 1e-9;
+        let (near_end, far_end) = (self.defect.angle + reach, TAU - reach);
+        // Ball i's (cos, sin, H), one ball at a time; nothing past Z.
+        let ball = |i: usize| {
+            if i >= z {
+                return (0.0, 0.0, 0.0);
+            }
             let (oc, os) = segment.direction(i, tau);
             let h = if healthy {
                 0.0
             } else {
                 self.slipped_excitation(o, segment, i, tau)
             };
-            let raw = along * oc + across * os - clearance - h;
-            let overlap = if raw > 0.0 { raw } else { 0.0 };
-            let q = k * overlap * overlap.sqrt();
-            f_along += q * oc;
-            f_across += q * os;
+            (oc, os, h)
+        };
+        let mut sum = f64x2::ZERO;
+        // Two balls at a time as in `contact_force`, each lane with one ball's operations, and
+        // the balls whose turn or defect test needs more done one by one: the same bits.
+        for j in 0..z.div_ceil(2).min(MAX_BALLS / 2) {
+            let h = if healthy {
+                Some(f64x2::ZERO)
+            } else if race {
+                let nominal = phase - self.pair_phase_offset[j];
+                let nominal = nominal
+                    .simd_lt(f64x2::ZERO)
+                    .select(nominal + f64x2::splat(TAU), nominal);
+                let near = nominal.simd_le(f64x2::splat(near_end))
+                    | nominal.simd_ge(f64x2::splat(far_end));
+                (!near.any()).then_some(f64x2::ZERO)
+            } else {
+                None
+            };
+            let (oc, os, h) = match (segment.pair_direction(j, tau), h) {
+                (Some((oc, os)), Some(h)) => (oc, os, h),
+                _ => {
+                    let (a, b) = (ball(2 * j), ball(2 * j + 1));
+                    (
+                        f64x2::new([a.0, b.0]),
+                        f64x2::new([a.1, b.1]),
+                        f64x2::new([a.2, b.2]),
+                    )
+                }
+            };
+            let overlap = (along2 * oc + across2 * os - clearance - h).fast_max(f64x2::ZERO);
+            let q = (k * overlap * overlap.sqrt()).to_array();
+            let (oc, os) = (oc.to_array(), os.to_array());
+            sum += f64x2::splat(q[0]) * f64x2::new([oc[0], os[0]]);
+            sum += f64x2::splat(q[1]) * f64x2::new([oc[1], os[1]]);
         }
+        let [f_along, f_across] = sum.to_array();
         from_cage_frame(o, f_along, f_across)
     }
 
@@ -457,6 +497,65 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn two_lane_slipping_force_is_the_ball_by_ball_sum_to_the_bit() {
+        let locations = [
+            DefectLocation::InnerRace,
+            DefectLocation::OuterRace,
+            DefectLocation::Ball,
+        ];
+        let (mut checked, mut in_defect) = (0, 0);
+        for (z, width, slip) in [
+            (9, 0.1778e-3, 0.01),
+            (9, 2e-3, 0.2),
+            (3, 5e-3, 0.05),
+            (10, 0.0, 0.02),
+        ] {
+            for location in locations {
+                let p = BearingParams {
+                    ball_count: z,
+                    defect_location: location,
+                    slip,
+                    ..Default::default()
+                };
+                let m = BearingModel::new(p, width).unwrap();
+                for k in 0..400 {
+                    let (shaft, cage_speed) = (0.0371 * k as f64, 70.0);
+                    let segment = SlipSegment::new(&p, 0.0, 0.4 * shaft, cage_speed);
+                    let o = m.orientation(shaft, 0.4 * shaft);
+                    // τ from a few µs (the two-term turn) to a turn past the series limits.
+                    for tau in [3e-6, 8e-5, 4e-3, 0.3] {
+                        let (x, y) = (30e-6 * (0.01 * k as f64).cos(), -25e-6 + 1e-7 * k as f64);
+                        let fast = m.contact_force_slipping(&o, &segment, tau, x, y);
+                        let (along, across) = to_cage_frame(&o, x, y);
+                        let (mut f_along, mut f_across) = (0.0, 0.0);
+                        for i in 0..z as usize {
+                            let (oc, os) = segment.direction(i, tau);
+                            let h = m.slipped_excitation(&o, &segment, i, tau);
+                            in_defect += usize::from(h > 0.0);
+                            let raw = along * oc + across * os - p.radial_clearance - h;
+                            let overlap = if raw > 0.0 { raw } else { 0.0 };
+                            let q = m.stiffness() * overlap * overlap.sqrt();
+                            f_along += q * oc;
+                            f_across += q * os;
+                        }
+                        let slow = from_cage_frame(&o, f_along, f_across);
+                        assert_eq!(
+                            fast.map(f64::to_bits),
+                            slow.map(f64::to_bits),
+                            "{p:?} {k} {tau}"
+                        );
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(
+            checked == 19_200 && in_defect > 500,
+            "{checked} {in_defect}"
+        );
     }
 
     #[test]

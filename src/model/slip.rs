@@ -13,6 +13,8 @@
 
 use std::f64::consts::{PI, TAU};
 
+use wide::f64x2;
+
 use super::params::BALL_COUNT_RANGE;
 use super::step_system::small_angle_sin_cos;
 use super::BearingParams;
@@ -276,6 +278,26 @@ impl SlipSegment {
             return (c, s);
         };
         (c0 * ct - s0 * st, s0 * ct + c0 * st)
+    }
+}
+
+impl SlipSegment {
+    /// [`Self::direction`] of balls 2j and 2j + 1 in the two lanes of a vector, when both turn
+    /// by at most `TINY_TURN` (the usual case): each lane does `direction`'s operations, so the
+    /// result is the same to the bit. `None` otherwise. Balls past Z point nowhere, (0, 0).
+    #[inline(always)]
+    pub(super) fn pair_direction(&self, pair: usize, tau: f64) -> Option<(f64x2, f64x2)> {
+        let lanes =
+            |values: &[f64; MAX_BALLS]| f64x2::new([values[2 * pair], values[2 * pair + 1]]);
+        let turn = lanes(&self.rate) * f64x2::splat(tau);
+        if !turn.abs().simd_le(f64x2::splat(TINY_TURN)).all() {
+            return None;
+        }
+        let t2 = turn * turn;
+        let st = turn - turn * t2 * f64x2::splat(1.0 / 6.0);
+        let ct = f64x2::ONE - t2 * (f64x2::splat(0.5) - t2 * f64x2::splat(1.0 / 24.0));
+        let (c0, s0) = (lanes(&self.cos), lanes(&self.sin));
+        Some((c0 * ct - s0 * st, s0 * ct + c0 * st))
     }
 }
 
