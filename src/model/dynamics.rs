@@ -90,6 +90,93 @@ fn from_cage_frame(o: &Orientation, along: f64, across: f64) -> [f64; 2] {
     [cb * along - sb * across, sb * along + cb * across]
 }
 
+/// Balls slipping as a segment says, two at a time: each pair's directions relative to ball 1's
+/// nominal position and H, each lane as `SlipSegment::direction` and `slipped_excitation` give
+/// it for its ball, to the bit. A pair whose turns need more than the two-term series, or that
+/// may reach the defect, or any pair of a ball defect, is done ball by ball with those two.
+struct SlippedPairs<'a> {
+    model: &'a BearingModel,
+    o: &'a Orientation,
+    segment: &'a SlipSegment,
+    tau: f64,
+    /// The defect is on a race (else on ball 1).
+    race: bool,
+    /// Δ_1 in both lanes \[rad\].
+    phase: f64x2,
+    /// `slipped_excitation`'s test for a ball too far to reach the defect: its nominal phase
+    /// strictly between these \[rad\].
+    reach: (f64x2, f64x2),
+}
+
+impl<'a> SlippedPairs<'a> {
+    fn new(
+        model: &'a BearingModel,
+        o: &'a Orientation,
+        segment: &'a SlipSegment,
+        tau: f64,
+    ) -> Self {
+        let reach = segment.max_deviation + 1e-9;
+        Self {
+            model,
+            o,
+            segment,
+            tau,
+            race: !matches!(model.params.defect_location, DefectLocation::Ball),
+            phase: f64x2::splat(o.defect_delta),
+            reach: (
+                f64x2::splat(model.defect.angle + reach),
+                f64x2::splat(TAU - reach),
+            ),
+        }
+    }
+
+    /// Pairs of balls, the last one padded past Z.
+    fn pairs(&self) -> usize {
+        (self.model.params.ball_count as usize)
+            .div_ceil(2)
+            .min(MAX_BALLS / 2)
+    }
+
+    /// (cos, sin, H) of balls 2j and 2j + 1; (0, 0, 0) past Z.
+    #[inline(always)]
+    fn pair(&self, j: usize) -> (f64x2, f64x2, f64x2) {
+        let m = self.model;
+        let h = if m.defect.is_healthy() {
+            Some(f64x2::ZERO)
+        } else if self.race {
+            let nominal = self.phase - m.pair_phase_offset[j];
+            let nominal = nominal
+                .simd_lt(f64x2::ZERO)
+                .select(nominal + f64x2::splat(TAU), nominal);
+            let near = nominal.simd_le(self.reach.0) | nominal.simd_ge(self.reach.1);
+            (!near.any()).then_some(f64x2::ZERO)
+        } else {
+            None
+        };
+        if let (Some((oc, os)), Some(h)) = (self.segment.pair_direction(j, self.tau), h) {
+            return (oc, os, h);
+        }
+        let ball = |i: usize| {
+            if i >= m.params.ball_count as usize {
+                return (0.0, 0.0, 0.0);
+            }
+            let (oc, os) = self.segment.direction(i, self.tau);
+            let h = if m.defect.is_healthy() {
+                0.0
+            } else {
+                m.slipped_excitation(self.o, self.segment, i, self.tau)
+            };
+            (oc, os, h)
+        };
+        let (a, b) = (ball(2 * j), ball(2 * j + 1));
+        (
+            f64x2::new([a.0, b.0]),
+            f64x2::new([a.1, b.1]),
+            f64x2::new([a.2, b.2]),
+        )
+    }
+}
+
 impl BearingModel {
     /// Validates the parameters and the defect width, and derives the constants.
     pub fn new(params: BearingParams, defect_width: f64) -> Result<Self, ModelError> {
@@ -393,56 +480,14 @@ impl BearingModel {
         y: f64,
     ) -> [f64; 2] {
         let (along, across) = to_cage_frame(o, x, y);
-        let z = self.params.ball_count as usize;
-        let healthy = self.defect.is_healthy();
-        let race = !matches!(self.params.defect_location, DefectLocation::Ball);
         let (along2, across2) = (f64x2::splat(along), f64x2::splat(across));
         let clearance = f64x2::splat(self.params.radial_clearance);
-        let (k, phase) = (f64x2::splat(self.stiffness), f64x2::splat(o.defect_delta));
-        // `slipped_excitation`'s test for a ball too far from the defect to reach it.
-        let reach = segment.max_deviation + 1e-9;
-        let (near_end, far_end) = (self.defect.angle + reach, TAU - reach);
-        // Ball i's (cos, sin, H), one ball at a time; nothing past Z.
-        let ball = |i: usize| {
-            if i >= z {
-                return (0.0, 0.0, 0.0);
-            }
-            let (oc, os) = segment.direction(i, tau);
-            let h = if healthy {
-                0.0
-            } else {
-                self.slipped_excitation(o, segment, i, tau)
-            };
-            (oc, os, h)
-        };
+        let k = f64x2::splat(self.stiffness);
+        let balls = SlippedPairs::new(self, o, segment, tau);
         let mut sum = f64x2::ZERO;
-        // Two balls at a time as in `contact_force`, each lane with one ball's operations, and
-        // the balls whose turn or defect test needs more done one by one: the same bits.
-        for j in 0..z.div_ceil(2).min(MAX_BALLS / 2) {
-            let h = if healthy {
-                Some(f64x2::ZERO)
-            } else if race {
-                let nominal = phase - self.pair_phase_offset[j];
-                let nominal = nominal
-                    .simd_lt(f64x2::ZERO)
-                    .select(nominal + f64x2::splat(TAU), nominal);
-                let near = nominal.simd_le(f64x2::splat(near_end))
-                    | nominal.simd_ge(f64x2::splat(far_end));
-                (!near.any()).then_some(f64x2::ZERO)
-            } else {
-                None
-            };
-            let (oc, os, h) = match (segment.pair_direction(j, tau), h) {
-                (Some((oc, os)), Some(h)) => (oc, os, h),
-                _ => {
-                    let (a, b) = (ball(2 * j), ball(2 * j + 1));
-                    (
-                        f64x2::new([a.0, b.0]),
-                        f64x2::new([a.1, b.1]),
-                        f64x2::new([a.2, b.2]),
-                    )
-                }
-            };
+        // Two balls at a time as in `contact_force`, summed ball by ball in ball order.
+        for j in 0..balls.pairs() {
+            let (oc, os, h) = balls.pair(j);
             let overlap = (along2 * oc + across2 * os - clearance - h).fast_max(f64x2::ZERO);
             let q = (k * overlap * overlap.sqrt()).to_array();
             let (oc, os) = (oc.to_array(), os.to_array());

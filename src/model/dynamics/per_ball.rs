@@ -6,7 +6,7 @@
 use nalgebra::Matrix2;
 use wide::f64x2;
 
-use super::{BearingModel, Orientation, Slip, MAX_BALLS};
+use super::{BearingModel, Orientation, Slip, SlippedPairs, MAX_BALLS};
 use crate::model::params::DefectLocation;
 use std::f64::consts::TAU;
 
@@ -127,22 +127,13 @@ impl BearingModel {
 
     /// Everything the outputs report about the balls.
     pub fn contact_state(&self, o: &Orientation, slip: Slip, x: f64, y: f64) -> ContactState {
-        if slip.is_none() {
-            return self.nominal_contact_state(o, x, y);
-        }
-        let k = self.stiffness;
-        let mut out = ContactState::default();
-        self.for_each_ball(o, slip, x, y, |c, s, overlap, h| {
-            out.defect_excitation = out.defect_excitation.max(h);
-            if overlap > 0.0 {
-                let q = k * overlap * overlap.sqrt();
-                out.force[0] += q * c;
-                out.force[1] += q * s;
-                out.max_ball_load = out.max_ball_load.max(q);
-                out.loaded_balls += 1;
+        match slip {
+            None => self.nominal_contact_state(o, x, y),
+            Some((segment, tau)) => {
+                let balls = SlippedPairs::new(self, o, segment, tau);
+                self.sum_ball_pairs(o, x, y, balls.pairs(), |j| balls.pair(j))
             }
-        });
-        out
+        }
     }
 
     /// [`Self::contact_state`] with every ball at its cage position, two balls at a time: each
@@ -167,23 +158,25 @@ impl BearingModel {
                 let d = delta(j);
                 (d.simd_ge(f64x2::ZERO) & d.simd_le(angle)).any()
             });
+        let direction = |j: usize| (self.pair_cos[j], self.pair_sin[j]);
         if !any_inside {
-            return self.sum_ball_pairs(o, x, y, pairs, |_| f64x2::ZERO);
+            return self.sum_ball_pairs(o, x, y, pairs, |j| {
+                let (oc, os) = direction(j);
+                (oc, os, f64x2::ZERO)
+            });
         }
         let mut excitation = [f64x2::ZERO; MAX_BALLS / 2];
         for (j, h) in excitation[..pairs].iter_mut().enumerate() {
             *h = f64x2::new(delta(j).to_array().map(|d| self.defect.excitation(d)));
         }
-        let mut out = self.sum_ball_pairs(o, x, y, pairs, |j| excitation[j]);
-        for h in &excitation[..pairs] {
-            let [h0, h1] = h.to_array();
-            out.defect_excitation = out.defect_excitation.max(h0).max(h1);
-        }
-        out
+        self.sum_ball_pairs(o, x, y, pairs, |j| {
+            let (oc, os) = direction(j);
+            (oc, os, excitation[j])
+        })
     }
 
-    /// The loads and their sums of [`Self::nominal_contact_state`], with H of balls (2j, 2j + 1)
-    /// from `excitation(j)`; `defect_excitation` is left at 0.
+    /// The contact state from `pair(j)`: the directions of balls (2j, 2j + 1) relative to ball
+    /// 1's nominal position and their H (see [`Self::nominal_contact_state`]).
     #[inline(always)]
     fn sum_ball_pairs(
         &self,
@@ -191,7 +184,7 @@ impl BearingModel {
         x: f64,
         y: f64,
         pairs: usize,
-        excitation: impl Fn(usize) -> f64x2,
+        pair: impl Fn(usize) -> (f64x2, f64x2, f64x2),
     ) -> ContactState {
         let (cb, sb) = (f64x2::splat(o.ball_cos), f64x2::splat(o.ball_sin));
         let (x2, y2) = (f64x2::splat(x), f64x2::splat(y));
@@ -200,14 +193,16 @@ impl BearingModel {
         let mut out = ContactState::default();
         let mut force = f64x2::ZERO;
         for j in 0..pairs {
-            let (oc, os) = (self.pair_cos[j], self.pair_sin[j]);
+            let (oc, os, h) = pair(j);
             let c = cb * oc - sb * os;
             let s = sb * oc + cb * os;
-            let overlap = x2 * c + y2 * s - clearance - excitation(j);
+            let overlap = x2 * c + y2 * s - clearance - h;
             let contact = overlap.fast_max(f64x2::ZERO);
             let q = (k * contact * contact.sqrt()).to_array();
             let (c, s, overlap) = (c.to_array(), s.to_array(), overlap.to_array());
+            let h = h.to_array();
             for lane in 0..2 {
+                out.defect_excitation = out.defect_excitation.max(h[lane]);
                 force += f64x2::splat(q[lane]) * f64x2::new([c[lane], s[lane]]);
                 // A load is never NaN or −0.0: this is f64::max.
                 if q[lane] > out.max_ball_load {
@@ -246,12 +241,13 @@ impl BearingModel {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::slip::SlipSegment;
     use crate::model::BearingParams;
 
     /// The contact state summed ball by ball through `for_each_ball`, as the slipping path does.
-    fn ball_by_ball(m: &BearingModel, o: &Orientation, x: f64, y: f64) -> ContactState {
+    fn ball_by_ball(m: &BearingModel, o: &Orientation, slip: Slip, x: f64, y: f64) -> ContactState {
         let mut out = ContactState::default();
-        m.for_each_ball(o, None, x, y, |c, s, overlap, h| {
+        m.for_each_ball(o, slip, x, y, |c, s, overlap, h| {
             out.defect_excitation = out.defect_excitation.max(h);
             if overlap > 0.0 {
                 let q = m.stiffness() * overlap * overlap.sqrt();
@@ -286,12 +282,17 @@ mod tests {
                     ..Default::default()
                 };
                 let m = BearingModel::new(p, width).unwrap();
+                let slipping = BearingParams { slip: 0.05, ..p };
                 for k in 0..3000 {
                     let shaft = 0.0137 * k as f64;
                     let o = m.orientation(shaft, 0.4 * shaft);
                     let (x, y) = (30e-6 * (0.01 * k as f64).cos(), -25e-6 + 1e-8 * k as f64);
-                    let fast = m.contact_state(&o, None, x, y);
-                    let slow = ball_by_ball(&m, &o, x, y);
+                    // Without slip, and slipping with turns in each of direction()'s regimes.
+                    let segment = SlipSegment::new(&slipping, 0.0, 0.4 * shaft, 70.0);
+                    let tau = [3e-6, 8e-5, 4e-3, 0.3][k % 4];
+                    let slip = (k % 2 == 1).then_some((&segment, tau));
+                    let fast = m.contact_state(&o, slip, x, y);
+                    let slow = ball_by_ball(&m, &o, slip, x, y);
                     let bits = |c: ContactState| {
                         let [fx, fy] = c.force.map(f64::to_bits);
                         let h = c.defect_excitation.to_bits();
