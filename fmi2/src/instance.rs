@@ -35,6 +35,7 @@ impl fmu_core::instance::Version for Fmi2 {
     const SETUP_EXPERIMENT: Call = Call::SetupExperiment;
     const VALUES: &'static str = "value";
 
+    const STATE_ARGUMENTS: [&'static str; 2] = ["FMUstate", "*FMUstate"];
     const STATE_TAG: u64 = crate::state::STATE_MAGIC;
     const STATE_MAGIC: [u8; 8] = crate::state::MAGIC;
     const IDENTITY: &'static str = "GUID";

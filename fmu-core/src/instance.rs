@@ -36,6 +36,9 @@ pub trait Version: 'static {
     /// How the log of a Set function names its values argument.
     const VALUES: &'static str;
 
+    /// The FMU-state handle as the version's functions name it, and what it points to
+    /// ("FMUstate", "*FMUstate").
+    const STATE_ARGUMENTS: [&'static str; 2];
     /// Tag at the start of every in-memory FMU state ([`crate::saved::SavedState`]).
     const STATE_TAG: u64;
     /// First bytes of every serialized FMU state.
@@ -149,6 +152,9 @@ impl<M: FmuModel, S> Core<M, S> {
 #[repr(C)]
 pub struct Instance<V: Version, M> {
     magic: u64,
+    /// The FMU's identity the instance was created with (FMI 2.0 GUID, FMI 3.0
+    /// instantiationToken), which its FMU states carry.
+    pub identity: &'static str,
     /// The host's logger and the debug-logging settings (not part of an FMU state).
     pub logger: Logger<V::Sink>,
     /// Values, lifecycle state and time.
@@ -156,10 +162,11 @@ pub struct Instance<V: Version, M> {
 }
 
 impl<V: Version, M: FmuModel> Instance<V, M> {
-    /// A new instance in state instantiated, holding the start values.
-    pub fn new(logger: Logger<V::Sink>) -> Instance<V, M> {
+    /// A new instance of the FMU `identity` in state instantiated, holding the start values.
+    pub fn new(logger: Logger<V::Sink>, identity: &'static str) -> Instance<V, M> {
         Instance {
             magic: V::INSTANCE_TAG,
+            identity,
             logger,
             core: Core::new(State::<V>::INSTANTIATED),
         }
@@ -171,9 +178,9 @@ impl<V: Version, M: FmuModel> Instance<V, M> {
         function: &str,
         logger: Logger<V::Sink>,
         identifier: &str,
-        ours: &str,
+        ours: &'static str,
     ) -> Box<Instance<V, M>> {
-        let instance = Box::new(Instance::new(logger));
+        let instance = Box::new(Instance::new(logger, ours));
         let message = format!(
             "{function}: instance {:?} of {identifier} ({} {ours})",
             instance.logger.instance_name(),

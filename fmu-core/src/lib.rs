@@ -5,18 +5,22 @@
 //! memory and as bytes ([`saved`], framed by [`state_format`]), the state-machine checks
 //! ([`machine`]), the typed faults and the status they map to ([`Fault`], [`Status`]), logging
 //! ([`logging`]) in the log categories every FMU declares ([`categories`]), the checks of host
-//! pointers ([`host`]), the panic guard ([`panic`]) and the tolerance on a communication point
+//! pointers ([`host`]) and, in the one module with `unsafe` ([`ffi`]), what a host passes turned
+//! into references, the panic guard ([`panic`]) and the tolerance on a communication point
 //! ([`time`]).
 //!
 //! A version's glue (the `fmi2` and `fmi3` crates) adds what its standard makes its own: the C
-//! types, the states and per-function masks, a [`instance::Version`] naming them, the unsafe
-//! code that turns host pointers into references and calls the host's logger, and the exported
-//! functions; it maps [`Status`] to its own status type in one place.
+//! types, the states and per-function masks, a [`instance::Version`] naming them, the call of
+//! the host's logger callback, and the exported functions; it maps [`Status`] to its own status
+//! type in one place.
 
-#![forbid(unsafe_code)]
+// Denied everywhere but in `ffi`, the one module that turns host pointers into references.
+#![deny(unsafe_code)]
 
 pub mod categories;
 pub mod fault;
+#[allow(unsafe_code)]
+pub mod ffi;
 pub mod host;
 pub mod instance;
 pub mod logging;

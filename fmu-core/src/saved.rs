@@ -159,22 +159,34 @@ impl<V: Version, M: FmuModel> Instance<V, M> {
     }
 }
 
-/// SerializeFMUState: the bytes of `saved`, when `size` is what `size_function`
-/// (SerializedFMUStateSize) returns for it.
-pub fn serialize_sized<V: Version, M: FmuModel>(
-    identity: &str,
-    saved: &SavedState<V, M>,
-    size: usize,
-    size_function: V::Call,
-) -> Result<Vec<u8>, Fault> {
-    let bytes = serialize::<V, M>(identity, &saved.core)?;
-    if size != bytes.len() {
-        let reason = format!(
-            "must be {}, the value {} returns for this state",
-            bytes.len(),
-            size_function.name()
-        );
-        return Err(Fault::invalid("size", size, reason));
+impl<V: Version, M: FmuModel> Instance<V, M> {
+    /// SerializedFMUStateSize, SerializeFMUState: the bytes of an FMU state of this FMU.
+    pub fn serialize(&self, saved: &SavedState<V, M>) -> Result<Vec<u8>, Fault> {
+        serialize::<V, M>(self.identity, &saved.core)
     }
-    Ok(bytes)
+
+    /// DeserializeFMUState: the core of serialized bytes of this FMU, every check passed.
+    pub fn deserialize(&self, bytes: &[u8]) -> Result<Core<M, State<V>>, Fault> {
+        deserialize::<V, M>(self.identity, bytes)
+    }
+
+    /// SerializeFMUState: the bytes of `saved`, when `size` is what `size_function`
+    /// (SerializedFMUStateSize) returns for it.
+    pub fn serialize_sized(
+        &self,
+        saved: &SavedState<V, M>,
+        size: usize,
+        size_function: V::Call,
+    ) -> Result<Vec<u8>, Fault> {
+        let bytes = self.serialize(saved)?;
+        if size != bytes.len() {
+            let reason = format!(
+                "must be {}, the value {} returns for this state",
+                bytes.len(),
+                size_function.name()
+            );
+            return Err(Fault::invalid("size", size, reason));
+        }
+        Ok(bytes)
+    }
 }

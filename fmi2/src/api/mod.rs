@@ -120,7 +120,9 @@ pub unsafe fn free_instance<M: FmuModel>(c: fmi2Component) {
     // SAFETY: as the caller guarantees.
     guard(
         |_| (),
-        || unsafe { ffi::free_instance::<M>(c, Call::FreeInstance) },
+        || unsafe {
+            fmu_core::ffi::free_instance::<crate::instance::Fmi2, M>(c, Call::FreeInstance)
+        },
     )
 }
 

@@ -129,7 +129,7 @@ pub unsafe fn free_instance<M: Fmi3Model>(c: fmi3Instance) {
     // SAFETY: as the caller guarantees.
     guard(
         |_| (),
-        || unsafe { super::ffi::free_instance::<M>(c, Call::FreeInstance) },
+        || unsafe { fmu_core::ffi::free_instance::<Fmi3, M>(c, Call::FreeInstance) },
     )
 }
 

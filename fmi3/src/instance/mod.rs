@@ -43,6 +43,7 @@ impl fmu_core::instance::Version for Fmi3 {
     const SETUP_EXPERIMENT: Call = Call::EnterInitializationMode;
     const VALUES: &'static str = "values";
 
+    const STATE_ARGUMENTS: [&'static str; 2] = ["FMUState", "*FMUState"];
     const STATE_TAG: u64 = crate::state::STATE_MAGIC;
     const STATE_MAGIC: [u8; 8] = crate::state::MAGIC;
     const IDENTITY: &'static str = "instantiationToken";

@@ -137,7 +137,7 @@ fn new_instance() -> Instance<Fake> {
         callback: None,
         environment: std::ptr::null_mut(),
     };
-    Instance::new(Logger::new(sink, "fake", false))
+    Instance::new(Logger::new(sink, "fake", false), INFO.instantiation_token)
 }
 
 /// fmi3SetUInt64 of the structural parameter `size`.
