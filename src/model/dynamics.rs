@@ -101,6 +101,8 @@ struct SlippedPairs<'a> {
     tau: f64,
     /// The defect is on a race (else on ball 1).
     race: bool,
+    /// Every ball turns by the two-term series (`SlipSegment::all_turns_tiny`).
+    all_tiny: bool,
     /// Δ_1 in both lanes \[rad\].
     phase: f64x2,
     /// `slipped_excitation`'s test for a ball too far to reach the defect: its nominal phase
@@ -122,6 +124,7 @@ impl<'a> SlippedPairs<'a> {
             segment,
             tau,
             race: !matches!(model.params.defect_location, DefectLocation::Ball),
+            all_tiny: segment.all_turns_tiny(tau),
             phase: f64x2::splat(o.defect_delta),
             reach: (
                 f64x2::splat(model.defect.angle + reach),
@@ -153,7 +156,12 @@ impl<'a> SlippedPairs<'a> {
         } else {
             None
         };
-        if let (Some((oc, os)), Some(h)) = (self.segment.pair_direction(j, self.tau), h) {
+        let direction = if self.all_tiny {
+            Some(self.segment.pair_turned(j, self.tau))
+        } else {
+            self.segment.pair_direction(j, self.tau)
+        };
+        if let (Some((oc, os)), Some(h)) = (direction, h) {
             return (oc, os, h);
         }
         let ball = |i: usize| {

@@ -151,6 +151,8 @@ pub struct SlipSegment {
     /// Largest |s_i| over the interval \[rad\]: balls further than this from the defect
     /// (at their cage positions) cannot be in it.
     pub max_deviation: f64,
+    /// Largest |ds_i/dt| \[rad/s\] (NaN if any is): bounds every ball's turn at once.
+    max_rate: f64,
     /// s_i at the start \[rad\].
     deviation: [f64; MAX_BALLS],
     /// ds_i/dt \[rad/s\].
@@ -184,6 +186,7 @@ impl SlipSegment {
             end_time: start_time,
             ball_count: params.ball_count as usize,
             max_deviation: 0.0,
+            max_rate: 0.0,
             deviation: [0.0; MAX_BALLS],
             rate: [0.0; MAX_BALLS],
             cos: [0.0; MAX_BALLS],
@@ -222,12 +225,18 @@ impl SlipSegment {
         };
         self.ball_count = z;
         self.max_deviation = knots.max_deviation;
+        self.max_rate = 0.0;
         let spacing = TAU / f64::from(params.ball_count);
         for i in 0..z {
             let (a, b) = (knots.at_start[i], knots.at_end[i]);
             let deviation = a + (b - a) * fraction;
             self.deviation[i] = deviation;
             self.rate[i] = (b - a) / KNOT_SPACING * cage_speed;
+            let rate = self.rate[i].abs();
+            // A NaN rate stays the maximum: the turn test then fails and each pair tests its own.
+            if rate > self.max_rate || rate.is_nan() {
+                self.max_rate = rate;
+            }
             // The nominal direction turned by the deviation: a series for the usual small ones.
             let (c, s) = if deviation.abs() <= 0.25 {
                 let (sd, cd) = small_angle_sin_cos(deviation);
@@ -282,22 +291,38 @@ impl SlipSegment {
 }
 
 impl SlipSegment {
+    /// Whether every ball turns by at most `TINY_TURN` at τ: |max_i |ds_i/dt| τ| bounds each
+    /// ball's rounded |ds_i/dt τ| (rounding is monotone), so then [`Self::pair_turned`] is
+    /// [`Self::direction`] for every pair.
+    #[inline(always)]
+    pub(super) fn all_turns_tiny(&self, tau: f64) -> bool {
+        (self.max_rate * tau).abs() <= TINY_TURN
+    }
+
     /// [`Self::direction`] of balls 2j and 2j + 1 in the two lanes of a vector, when both turn
     /// by at most `TINY_TURN` (the usual case): each lane does `direction`'s operations, so the
     /// result is the same to the bit. `None` otherwise. Balls past Z point nowhere, (0, 0).
     #[inline(always)]
     pub(super) fn pair_direction(&self, pair: usize, tau: f64) -> Option<(f64x2, f64x2)> {
-        let lanes =
-            |values: &[f64; MAX_BALLS]| f64x2::new([values[2 * pair], values[2 * pair + 1]]);
-        let turn = lanes(&self.rate) * f64x2::splat(tau);
+        let turn = f64x2::new([self.rate[2 * pair], self.rate[2 * pair + 1]]) * f64x2::splat(tau);
         if !turn.abs().simd_le(f64x2::splat(TINY_TURN)).all() {
             return None;
         }
+        Some(self.pair_turned(pair, tau))
+    }
+
+    /// [`Self::pair_direction`] without its test: both balls must turn by at most `TINY_TURN`
+    /// (see [`Self::all_turns_tiny`]).
+    #[inline(always)]
+    pub(super) fn pair_turned(&self, pair: usize, tau: f64) -> (f64x2, f64x2) {
+        let lanes =
+            |values: &[f64; MAX_BALLS]| f64x2::new([values[2 * pair], values[2 * pair + 1]]);
+        let turn = lanes(&self.rate) * f64x2::splat(tau);
         let t2 = turn * turn;
         let st = turn - turn * t2 * f64x2::splat(1.0 / 6.0);
         let ct = f64x2::ONE - t2 * (f64x2::splat(0.5) - t2 * f64x2::splat(1.0 / 24.0));
         let (c0, s0) = (lanes(&self.cos), lanes(&self.sin));
-        Some((c0 * ct - s0 * st, s0 * ct + c0 * st))
+        (c0 * ct - s0 * st, s0 * ct + c0 * st)
     }
 }
 
