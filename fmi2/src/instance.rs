@@ -10,7 +10,7 @@ use crate::machine::{Call, MachineState};
 use crate::variable::{check_settable, Variable};
 
 /// FMI 2.0 Co-Simulation as the shared instance and FMU states see it.
-#[derive(Debug)]
+#[derive(Clone, Copy, Debug)]
 pub enum Fmi2 {}
 
 /// One instance: what the host's fmi2Component points to.

@@ -2,79 +2,50 @@
 //! macro that writes each function around [`with_instance`], and the call of the host's logger
 //! callback. Host pointers become references in the shared [`fmu_core::ffi`].
 
-use fmu_core::categories::LogCategory;
-pub(super) use fmu_core::ffi::{free_state, keep, out, saved, slice, slice_mut, string, strings};
-use fmu_core::logging::{c_string, LogSink};
-use fmu_core::{Fault, FmuModel, Status};
+use std::ffi::c_void;
 
-use crate::instance::{Fmi2, Instance};
-use crate::machine::Call;
+pub(super) use fmu_core::ffi::{out, slice, slice_mut, string, strings};
+use fmu_core::ffi::{LoggerCallback, Message};
+use fmu_core::logging::c_string;
+
+use crate::instance::Fmi2;
 use crate::types::*;
 
-/// Writes FMI functions from a table: `fn name(arguments) = Call |instance, call| body;` becomes
-/// `pub unsafe fn name<M: FmuModel>(c: fmi2Component, arguments) -> fmi2Status`, which runs
-/// `body` for the instance behind `c` inside [`with_instance`] (the panic guard, then the state
-/// machine's check of `Call`).
+/// The FMI 2.0 functions of a table, written by [`fmu_core::glue_functions!`].
 macro_rules! api {
-    ($($(#[$attr:meta])* fn $name:ident($($arg:ident: $t:ty),*) = $call:ident $(($type_name:literal))? |$i:ident, $c:ident| $body:expr;)*) => {$(
-        $(#[$attr])*
-        ///
-        /// # Safety
-        /// See the module documentation.
-        pub unsafe fn $name<M: ::fmu_core::FmuModel>(c: $crate::types::fmi2Component, $($arg: $t),*) -> $crate::types::fmi2Status {
-            let $c = $crate::machine::Call::$call$(($type_name))?;
-            // SAFETY: as the caller guarantees.
-            unsafe { $crate::api::ffi::with_instance::<M>(c, $c, |$i| $body) }
+    ($($entries:tt)*) => {
+        ::fmu_core::glue_functions! {
+            $crate::instance::Fmi2, ::fmu_core::FmuModel, $crate::types::fmi2Component, $crate::types::fmi2Status, Call;
+            $($entries)*
         }
-    )*};
+    };
 }
 pub(crate) use api;
 
-/// Runs `body` for the instance behind `c` in the shared guard
-/// ([`fmu_core::ffi::with_instance`]), with FMI 2.0's status.
-///
-/// # Safety
-/// `c` is NULL or points to memory that may be read as an `Instance<M>`.
-pub unsafe fn with_instance<M: FmuModel>(
-    c: fmi2Component,
-    call: Call,
-    body: impl FnOnce(&mut Instance<M>) -> Result<Status, Fault>,
-) -> fmi2Status {
-    // SAFETY: as the caller guarantees.
-    unsafe { fmu_core::ffi::with_instance::<Fmi2, M>(c, call, body) }.into()
-}
+/// An instance's logger callback and environment (fmi2CallbackFunctions).
+pub type HostLogger = fmu_core::ffi::HostLogger<Fmi2>;
 
-/// The host's fmi2CallbackLogger and its environment, from fmi2Instantiate.
-#[derive(Clone, Copy, Debug)]
-pub struct HostLogger {
-    pub callback: fmi2CallbackLogger,
-    pub environment: fmi2ComponentEnvironment,
-}
+impl LoggerCallback for Fmi2 {
+    type Callback = fmi2CallbackLogger;
 
-// The environment pointer is opaque to the FMU and only handed back to the host's callback; the
-// host owns its thread-safety (FMI 2.0: one instance is never called from two threads at once).
-unsafe impl Send for HostLogger {}
-
-impl LogSink for HostLogger {
-    /// Calls the host's logger, if there is one, with `"%s"` and the message: never the message as
-    /// the format itself (a `%` in a value or a path must not be read as a conversion).
-    fn send(&self, instance_name: &str, status: Status, category: LogCategory, message: &str) {
-        let Some(logger) = self.callback else { return };
-        let (name, category, message) = (
-            c_string(instance_name),
-            c_string(category.name),
-            c_string(message),
-        );
-        // SAFETY: the host gave this function pointer for exactly this signature; every pointer
-        // passed is a valid NUL-terminated string that outlives the call.
+    /// Calls the host's logger with `"%s"` and the message: never the message as the format
+    /// itself (a `%` in a value or a path must not be read as a conversion).
+    unsafe fn call(callback: Self::Callback, environment: *mut c_void, message: Message<'_>) {
+        let Some(logger) = callback else { return };
+        let name = c_string(message.instance_name);
+        let (category, text) = (c_string(message.category.name), c_string(message.text));
+        let status = message.status.into();
+        // SAFETY: the host gave this function pointer for exactly this signature and this
+        // environment; every string passed is valid, NUL-terminated and outlives the call.
         unsafe {
+            let format = c"%s".as_ptr();
             logger(
-                self.environment,
+                environment,
                 name.as_ptr(),
-                status.into(),
+                status,
                 category.as_ptr(),
-                c"%s".as_ptr(),
-                message.as_ptr(),
+                format,
+                text.as_ptr(),
             );
         }
     }

@@ -36,8 +36,8 @@ pub(crate) mod ffi;
 mod states;
 mod stepping;
 
+pub use ffi::HostLogger;
 use ffi::{api, slice, slice_mut, string, strings};
-pub use ffi::{with_instance, HostLogger};
 pub use states::*;
 pub use stepping::*;
 

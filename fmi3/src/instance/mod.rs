@@ -18,7 +18,7 @@ pub use values::*;
 mod tests;
 
 /// FMI 3.0 Co-Simulation as the shared instance and FMU states see it.
-#[derive(Debug)]
+#[derive(Clone, Copy, Debug)]
 pub enum Fmi3 {}
 
 /// One instance: what the host's fmi3Instance points to.
