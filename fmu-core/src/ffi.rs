@@ -91,7 +91,7 @@ pub unsafe fn slice<'a, T>(
     Ok(unsafe { std::slice::from_raw_parts(p, n) })
 }
 
-/// As [`slice`], writable.
+/// As [`slice()`], writable.
 ///
 /// # Safety
 /// If `n > 0` and `p` is not NULL, `p` points to `n` writable elements.

@@ -6,7 +6,7 @@
 //! ([`machine`]), the typed faults and the status they map to ([`Fault`], [`Status`]), logging
 //! ([`logging`]) in the log categories every FMU declares ([`categories`]), the checks of host
 //! pointers ([`host`]) and, in the one module with `unsafe` ([`ffi`]), what a host passes turned
-//! into references, the panic guard ([`panic`]) and the tolerance on a communication point
+//! into references, the panic guard ([`mod@panic`]) and the tolerance on a communication point
 //! ([`time`]).
 //!
 //! A version's glue (the `fmi2` and `fmi3` crates) adds what its standard makes its own: the C

@@ -2,7 +2,7 @@
 //! each in a `#[no_mangle] extern "C"` function of the standard's name; tests call these directly
 //! with a fake model.
 //!
-//! Every function body runs inside the panic guard ([`with_instance`]); pointers are checked
+//! Every function body runs inside the panic guard ([`fmu_core::ffi::with_instance`]); pointers are checked
 //! before use (NULL with a count of 0 is an empty array, NULL with a count > 0 is fmi2Error);
 //! then the state machine; then the shared [`Instance`] method. A refused call is logged as
 //! "function: what was wrong" and puts the instance into the error state.
