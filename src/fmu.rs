@@ -236,6 +236,9 @@ impl FmuModel for BearingFmu {
         Ok(())
     }
 
+    // Inlined into the glue's getter loop (17 outputs every step): the jump table stays, the
+    // call and the Result passed through memory per value go (about 270 instructions a step).
+    #[inline(always)]
     fn get_real(&self, r: ValueReference) -> Result<f64, ModelFault> {
         let (p, i, o) = (&self.params, &self.inputs, &self.outputs);
         Ok(match r {
