@@ -3,7 +3,8 @@
 //! `valgrind --tool=callgrind target/release/examples/profile_fmu` after
 //! `cargo build --release --example profile_fmu`.
 //!
-//! `profile_fmu native` does the same steps on `Simulation` directly (`advance_to`, then
+//! `profile_fmu set-inputs` also sets the four inputs (to their start values) before every step,
+//! as a host with constant inputs would. `profile_fmu native` does the same steps on `Simulation` directly (`advance_to`, then
 //! `outputs`). The FMU path's own cost per communication point is the difference of the
 //! inclusive counts of `c_abi_points` and `native_points` (`callgrind_annotate --inclusive=yes`)
 //! over 12,000. Both print a hash of every output read: equal hashes show that the FMU returns
@@ -12,8 +13,9 @@
 #[path = "../tests/fmi/harness/mod.rs"]
 mod harness;
 
+use bearing::fmu::variables::vr;
 use bearing::fmu::variables::GUID;
-use bearing::fmu::{fmi2DoStep, fmi2GetReal, BearingFmu, REAL_OUTPUTS};
+use bearing::fmu::{fmi2DoStep, fmi2GetReal, fmi2SetReal, BearingFmu, REAL_OUTPUTS};
 use bearing::model::cases::CWRU_SAMPLE_RATE;
 use bearing::model::{BearingParams, Inputs, Outputs, Simulation, SimulationSettings};
 use fmi2::types::{fmi2Component, fmi2Status, fmi2True};
@@ -34,21 +36,30 @@ fn hash<'a>(rows: impl Iterator<Item = &'a [f64]>) -> u64 {
     h
 }
 
-/// The steps through the C ABI, each point's outputs into `rows` (allocated beforehand).
+/// The steps through the C ABI, each point's outputs into `rows` (allocated beforehand); before
+/// each step `inputs` (value references and values), if any.
 #[inline(never)]
-fn c_abi_points(c: fmi2Component, rows: &mut Vec<Row>) -> Result<(), String> {
+fn c_abi_points(
+    c: fmi2Component,
+    (input_vrs, inputs): (&[u32], &[f64]),
+    rows: &mut Vec<Row>,
+) -> Result<(), String> {
     for k in 0..POINTS {
         let mut values = [0.0; REAL_OUTPUTS.len()];
         // SAFETY: a live instance, arrays of the stated lengths.
-        let (stepped, read) = unsafe {
+        let (set, stepped, read) = unsafe {
             (
+                match inputs.len() {
+                    0 => fmi2Status::fmi2OK,
+                    n => fmi2SetReal(c, input_vrs.as_ptr(), n, inputs.as_ptr()),
+                },
                 fmi2DoStep(c, k as f64 * STEP, STEP, fmi2True),
                 fmi2GetReal(c, REAL_OUTPUTS.as_ptr(), values.len(), values.as_mut_ptr()),
             )
         };
-        if (stepped, read) != (fmi2Status::fmi2OK, fmi2Status::fmi2OK) {
+        if [set, stepped, read] != [fmi2Status::fmi2OK; 3] {
             return Err(format!(
-                "point {k}: fmi2DoStep {stepped:?}, fmi2GetReal {read:?}"
+                "point {k}: fmi2SetReal {set:?}, fmi2DoStep {stepped:?}, fmi2GetReal {read:?}"
             ));
         }
         rows.push(values);
@@ -67,7 +78,8 @@ fn native_points(sim: &mut Simulation, rows: &mut Vec<Outputs>) -> Result<(), St
 }
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    if std::env::args().skip(1).any(|a| a == "native") {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.iter().any(|a| a == "native") {
         let settings = SimulationSettings::default();
         let mut sim = Simulation::new(BearingParams::default(), Inputs::default(), settings, 0.0)?;
         let mut rows = Vec::with_capacity(POINTS);
@@ -90,8 +102,21 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             return Err(format!("{call} returned {status:?}").into());
         }
     }
+    let start = Inputs::default();
+    let input_vrs = [vr::LOAD_X, vr::LOAD_Y, vr::SHAFT_SPEED, vr::DEFECT_WIDTH];
+    let inputs = [
+        start.load_x,
+        start.load_y,
+        start.shaft_speed,
+        start.defect_width,
+    ];
+    let n_inputs = if args.iter().any(|a| a == "set-inputs") {
+        inputs.len()
+    } else {
+        0
+    };
     let mut rows = Vec::with_capacity(POINTS);
-    c_abi_points(fmu.c, &mut rows)?;
+    c_abi_points(fmu.c, (&input_vrs, &inputs[..n_inputs]), &mut rows)?;
     let digest = hash(rows.iter().map(|r| &r[..]));
     println!("C ABI: {POINTS} points, outputs hash {digest:016x}");
     Ok(())
