@@ -109,6 +109,36 @@ fn not_a(kind: Kind, vr: ValueReference) -> ModelFault {
     }
 }
 
+/// The input a value reference names, if it names one.
+fn input(inputs: &mut Inputs, r: ValueReference) -> Option<&mut f64> {
+    Some(match r {
+        vr::LOAD_X => &mut inputs.load_x,
+        vr::LOAD_Y => &mut inputs.load_y,
+        vr::SHAFT_SPEED => &mut inputs.shaft_speed,
+        vr::DEFECT_WIDTH => &mut inputs.defect_width,
+        _ => return None,
+    })
+}
+
+/// Changed inputs validated against `params` (before initialization: the glue lets parameters
+/// change only then) or handed to the running simulation, which validates them; unchanged ones
+/// cost nothing.
+#[inline(always)]
+fn accept(
+    simulation: &mut Option<Simulation>,
+    params: &BearingParams,
+    current: &Inputs,
+    new: Inputs,
+) -> Result<(), ModelFault> {
+    if new == *current {
+        return Ok(());
+    }
+    match simulation {
+        Some(sim) => sim.set_inputs(new).map_err(fault),
+        None => new.validate(params).map_err(fault),
+    }
+}
+
 impl BearingFmu {
     /// The simulation once initialized (tests and tools that link the crate).
     pub fn simulation(&self) -> Option<&Simulation> {
@@ -139,54 +169,20 @@ impl FmuModel for BearingFmu {
         self.set_reals(&[r], &[value])
     }
 
-    /// All values into copies of the parameters, inputs and settings, then one validated
-    /// [`Simulation::set_inputs`]: atomic without copying the simulation.
+    /// Atomic without copying the simulation: the new values go into copies, then one validated
+    /// [`Simulation::set_inputs`]. A set of inputs only (what a host may do at every step) copies
+    /// only the inputs; any other set, the parameters and settings too.
     fn set_reals(&mut self, vrs: &[ValueReference], values: &[f64]) -> Result<(), ModelFault> {
-        let (mut p, mut i, mut s) = (self.params, self.inputs, self.settings);
-        for (r, value) in vrs.iter().zip(values) {
-            let value = *value;
-            match *r {
-                vr::LOAD_X => i.load_x = value,
-                vr::LOAD_Y => i.load_y = value,
-                vr::SHAFT_SPEED => i.shaft_speed = value,
-                vr::DEFECT_WIDTH => i.defect_width = value,
-                vr::BALL_DIAMETER => p.ball_diameter = value,
-                vr::PITCH_DIAMETER => p.pitch_diameter = value,
-                vr::BORE_DIAMETER => p.bore_diameter = value,
-                vr::CONTACT_ANGLE => p.contact_angle = value,
-                vr::RADIAL_CLEARANCE => p.radial_clearance = value,
-                vr::GROOVE_CONFORMITY_INNER => p.groove_conformity_inner = value,
-                vr::GROOVE_CONFORMITY_OUTER => p.groove_conformity_outer = value,
-                vr::CONTACT_STIFFNESS_OVERRIDE => p.contact_stiffness_override = value,
-                vr::INNER_RING_MASS => p.inner_ring_mass = value,
-                vr::DAMPING => p.damping = value,
-                vr::ECCENTRICITY => p.eccentricity = value,
-                vr::DEFECT_DEPTH => p.defect_depth = value,
-                vr::DEFECT_START_ANGLE => p.defect_start_angle = value,
-                vr::BALL_START_ANGLE => p.ball_start_angle = value,
-                vr::NEWMARK_STEP => s.newmark_step = value,
-                vr::OUTER_DEFECT_ANGLE => p.outer_defect_angle = value,
-                vr::BALL_DEFECT_START_ANGLE => p.ball_defect_start_angle = value,
-                vr::HOUSING_MASS => p.housing.mass = value,
-                vr::HOUSING_STIFFNESS => p.housing.stiffness = value,
-                vr::HOUSING_DAMPING => p.housing.damping = value,
-                vr::SENSOR_FREQUENCY => p.housing.sensor_frequency = value,
-                vr::SENSOR_DAMPING_RATIO => p.housing.sensor_damping_ratio = value,
-                vr::SENSOR_DIRECTION => p.housing.sensor_direction = value,
-                vr::SLIP => p.slip = value,
-                vr::SENSOR_NOISE => p.sensor_noise = value,
-                other => return Err(not_a(Kind::Real, other)),
-            }
+        let mut i = self.inputs;
+        let inputs_only = vrs
+            .iter()
+            .zip(values)
+            .all(|(r, value)| input(&mut i, *r).map(|field| *field = *value).is_some());
+        if !inputs_only {
+            return self.set_any_reals(vrs, values);
         }
-        // Parameters and settings change only before initialization (the glue's rule), where
-        // they are plain values; the inputs are validated against the new parameters.
-        if i != self.inputs {
-            match &mut self.simulation {
-                Some(sim) => sim.set_inputs(i).map_err(fault)?,
-                None => i.validate(&p).map_err(fault)?,
-            }
-        }
-        (self.params, self.inputs, self.settings) = (p, i, s);
+        accept(&mut self.simulation, &self.params, &self.inputs, i)?;
+        self.inputs = i;
         Ok(())
     }
 
@@ -396,6 +392,51 @@ impl FmuModel for BearingFmu {
 }
 
 impl BearingFmu {
+    /// [`FmuModel::set_reals`] of parameters or settings, with or without inputs (before
+    /// initialization: the glue's rule).
+    #[cold]
+    fn set_any_reals(&mut self, vrs: &[ValueReference], values: &[f64]) -> Result<(), ModelFault> {
+        let (mut p, mut i, mut s) = (self.params, self.inputs, self.settings);
+        for (r, value) in vrs.iter().zip(values) {
+            let value = *value;
+            if let Some(field) = input(&mut i, *r) {
+                *field = value;
+                continue;
+            }
+            match *r {
+                vr::BALL_DIAMETER => p.ball_diameter = value,
+                vr::PITCH_DIAMETER => p.pitch_diameter = value,
+                vr::BORE_DIAMETER => p.bore_diameter = value,
+                vr::CONTACT_ANGLE => p.contact_angle = value,
+                vr::RADIAL_CLEARANCE => p.radial_clearance = value,
+                vr::GROOVE_CONFORMITY_INNER => p.groove_conformity_inner = value,
+                vr::GROOVE_CONFORMITY_OUTER => p.groove_conformity_outer = value,
+                vr::CONTACT_STIFFNESS_OVERRIDE => p.contact_stiffness_override = value,
+                vr::INNER_RING_MASS => p.inner_ring_mass = value,
+                vr::DAMPING => p.damping = value,
+                vr::ECCENTRICITY => p.eccentricity = value,
+                vr::DEFECT_DEPTH => p.defect_depth = value,
+                vr::DEFECT_START_ANGLE => p.defect_start_angle = value,
+                vr::BALL_START_ANGLE => p.ball_start_angle = value,
+                vr::NEWMARK_STEP => s.newmark_step = value,
+                vr::OUTER_DEFECT_ANGLE => p.outer_defect_angle = value,
+                vr::BALL_DEFECT_START_ANGLE => p.ball_defect_start_angle = value,
+                vr::HOUSING_MASS => p.housing.mass = value,
+                vr::HOUSING_STIFFNESS => p.housing.stiffness = value,
+                vr::HOUSING_DAMPING => p.housing.damping = value,
+                vr::SENSOR_FREQUENCY => p.housing.sensor_frequency = value,
+                vr::SENSOR_DAMPING_RATIO => p.housing.sensor_damping_ratio = value,
+                vr::SENSOR_DIRECTION => p.housing.sensor_direction = value,
+                vr::SLIP => p.slip = value,
+                vr::SENSOR_NOISE => p.sensor_noise = value,
+                other => return Err(not_a(Kind::Real, other)),
+            }
+        }
+        accept(&mut self.simulation, &p, &self.inputs, i)?;
+        (self.params, self.inputs, self.settings) = (p, i, s);
+        Ok(())
+    }
+
     fn start_simulation(&self, experiment: &Experiment) -> Result<Simulation, ModelFault> {
         let settings = SimulationSettings {
             tolerance: experiment.tolerance.unwrap_or(self.settings.tolerance),
