@@ -128,10 +128,19 @@ pub struct Piece {
 }
 
 /// Where steps must end: kinks of the right-hand side, and the farthest a step may reach.
-pub trait Landings {
+pub trait Landings<const N: usize> {
     /// The piece from t to the first landing point strictly after t.
     fn next_after(&mut self, t: f64) -> Piece;
+
+    /// A kink predicted from `at` = (t, state, derivative) in (t, `end`): a step from t is
+    /// shortened to end there instead of straddling it. None by default.
+    fn predicted_kink(&mut self, _at: StatePoint<N>, _end: f64) -> Option<f64> {
+        None
+    }
 }
+
+/// A time, the state then and its derivative (q̇, q̈).
+pub type StatePoint<'a, const N: usize> = (f64, &'a MotionState<N>, &'a Derivative<N>);
 
 /// An error-controlled integrator whose steps cross output times: the pair `S` on the pieces
 /// [`Landings`] gives as high-order ones, `R` on the low-order ones.
@@ -182,7 +191,7 @@ impl<const N: usize, S: Tableau, R: Tableau> Crossing<N, S, R> {
         t_now: f64,
         now: &MotionState<N>,
         t_end: f64,
-        landings: &mut impl Landings,
+        landings: &mut impl Landings<N>,
         step_budget: &mut u64,
     ) -> Result<MotionState<N>, SolverError> {
         let (mut t, mut y, mut k1) = match self.memory.segment {
@@ -226,7 +235,16 @@ impl<const N: usize, S: Tableau, R: Tableau> Crossing<N, S, R> {
             spend_step(step_budget, t)?;
             check_step_size(t, h)?;
             let proposal = h;
-            let (step, t_new, landing) = toward(t, h, piece.end);
+            // The retry of a rejected trial ends at a kink predicted inside it, if any (most
+            // rejections are steps across one; predicting for every trial costs more than the
+            // rejections it saves).
+            let target = if sizer.last_rejected {
+                landings.predicted_kink((t, &y, &k1), (t + 1.01 * h).min(piece.end))
+            } else {
+                None
+            }
+            .unwrap_or(piece.end);
+            let (step, t_new, landing) = toward(t, h, target);
             h = step;
             let scale = ErrorScale {
                 settings: &self.settings,
@@ -289,7 +307,7 @@ impl<const N: usize, S: Tableau, R: Tableau> Crossing<N, S, R> {
             if t >= t_end {
                 return Ok(segment.interpolate(t_end));
             }
-            if landing {
+            if landing && t_new == piece.end {
                 piece = landings.next_after(t);
                 if piece.rough != rough {
                     // A piece of the other kind continues with its own last step size.
@@ -351,7 +369,7 @@ mod tests {
         handed: Vec<f64>,
     }
 
-    impl Landings for Lattice {
+    impl Landings<1> for Lattice {
         fn next_after(&mut self, t: f64) -> Piece {
             let k = (t / self.period).floor() + 1.0;
             let end = (k * self.period).min(self.horizon);

@@ -2,6 +2,7 @@
 //! equations of motion, the static equilibrium and a time-stepping [`Simulation`]. No FFI here.
 
 pub mod cases;
+mod contact_events;
 pub mod defect;
 pub mod dynamics;
 pub mod equilibrium;

@@ -8,12 +8,17 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::contact_events::ContactGeometry;
 use super::defect::MergedEvents;
 use super::dynamics::{BearingModel, StepSystem};
 use super::settings::{SimulationSettings, DISPLACEMENT_SCALE, VELOCITY_SCALE};
 use crate::solver::adaptive::{Dop853, Dopri5};
-use crate::solver::crossing::{Controller, Crossing, Landings, Piece};
+use crate::solver::crossing::{Controller, Crossing, Landings, Piece, StatePoint};
 use crate::solver::{MotionState, SecondOrderSystem, SolverError, SolverStats};
+
+/// A predicted contact change this early in a step (as a fraction of it) is where the last step
+/// landed: the step is not shortened for it.
+const KINK_MARGIN: f64 = 0.01;
 
 /// How far a step may reach past the requested communication point, in communication steps.
 const LOOKAHEAD_STEPS: f64 = 2.0;
@@ -197,6 +202,7 @@ impl<const N: usize> RegimeSolver<N> {
             horizon,
             sliver,
             all_rough: bearing.time_between_passes() < SHORTEST_SMOOTH_STRETCH,
+            contacts: None,
         };
         *motion = self
             .solver
@@ -219,9 +225,21 @@ struct PassLandings<'a, I> {
     sliver: f64,
     /// Passes too close for the high-order pair to pay: every piece is low-order.
     all_rough: bool,
+    /// The balls' geometry, to land on contact changes (None with slip).
+    contacts: Option<Option<ContactGeometry>>,
 }
 
-impl<I: Iterator<Item = f64>> Landings for PassLandings<'_, I> {
+impl<const N: usize, I: Iterator<Item = f64>> Landings<N> for PassLandings<'_, I> {
+    fn predicted_kink(&mut self, at: StatePoint<N>, end: f64) -> Option<f64> {
+        let span = end - at.0;
+        // Built at the first trial: a communication step that a step crosses needs none.
+        let bearing = self.bearing;
+        self.contacts
+            .get_or_insert_with(|| ContactGeometry::of(bearing))
+            .as_ref()?
+            .first_change(at, (KINK_MARGIN * span, span))
+    }
+
     fn next_after(&mut self, t: f64) -> Piece {
         let end = loop {
             if self.pending.is_none() {
