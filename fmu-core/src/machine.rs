@@ -80,15 +80,24 @@ pub trait Function: Copy + 'static {
         }
     }
 
-    /// Refuses the call in `state` unless the state machine allows it there.
+    /// Refuses the call in `state` unless the state machine allows it there. Inlined (every
+    /// call starts with it); the refusal is built out of line.
+    #[inline]
     fn check(self, state: Self::State) -> Result<(), Fault> {
         if self.allowed_in(state) {
             Ok(())
         } else {
-            Err(Fault::IllegalCall {
-                state: state.name(),
-                allowed: self.allowed_states(),
-            })
+            Err(self.illegal_in(state))
+        }
+    }
+
+    /// The refusal of this call in `state`.
+    #[cold]
+    #[inline(never)]
+    fn illegal_in(self, state: Self::State) -> Fault {
+        Fault::IllegalCall {
+            state: state.name(),
+            allowed: self.allowed_states(),
         }
     }
 }

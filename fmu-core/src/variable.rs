@@ -210,23 +210,39 @@ impl<V: TableRow> Described for V {
     }
 }
 
-/// The row of `table` with this value reference and type, or the fault to report.
+/// The row of `table` with this value reference and type, or the fault to report. Inlined into
+/// every getter and setter loop (each value read or set looks up its row): the search over a
+/// constant table compiles to a jump table, and the faults are built out of line.
+#[inline]
 pub fn lookup<V: TableRow>(
     table: &'static [V],
     vr: ValueReference,
     kind: V::Kind,
 ) -> Result<&'static V, Fault> {
     match table.iter().find(|v| v.value_reference() == vr) {
-        None => Err(Fault::UnknownValueReference {
+        Some(v) if v.kind() == kind => Ok(v),
+        found => Err(lookup_fault(found, vr, kind)),
+    }
+}
+
+/// Why [`lookup`] found no row of this type: none has the value reference, or it has another type.
+#[cold]
+#[inline(never)]
+fn lookup_fault<V: TableRow>(
+    found: Option<&'static V>,
+    vr: ValueReference,
+    kind: V::Kind,
+) -> Fault {
+    match found {
+        None => Fault::UnknownValueReference {
             vr,
             kind: kind.to_string(),
-        }),
-        Some(v) if v.kind() != kind => {
+        },
+        Some(v) => {
             let actual = v.kind().to_string();
             let requested = kind.to_string();
-            Err(Fault::variable(v, Refusal::WrongType { actual, requested }))
+            Fault::variable(v, Refusal::WrongType { actual, requested })
         }
-        Some(v) => Ok(v),
     }
 }
 
