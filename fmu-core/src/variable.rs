@@ -212,28 +212,30 @@ impl<V: TableRow> Described for V {
 
 /// The row of `table` with this value reference and type, or the fault to report. Inlined into
 /// every getter and setter loop (each value read or set looks up its row): the search over a
-/// constant table compiles to a jump table, and the faults are built out of line.
+/// constant table compiles to a jump table that returns the row in a register, and the faults
+/// are built out of line.
 #[inline]
 pub fn lookup<V: TableRow>(
     table: &'static [V],
     vr: ValueReference,
     kind: V::Kind,
 ) -> Result<&'static V, Fault> {
-    match table.iter().find(|v| v.value_reference() == vr) {
+    match row(table, vr) {
         Some(v) if v.kind() == kind => Ok(v),
-        found => Err(lookup_fault(found, vr, kind)),
+        _ => Err(lookup_fault(table, vr, kind)),
     }
+}
+
+/// The row of `table` with this value reference.
+fn row<V: TableRow>(table: &'static [V], vr: ValueReference) -> Option<&'static V> {
+    table.iter().find(|v| v.value_reference() == vr)
 }
 
 /// Why [`lookup`] found no row of this type: none has the value reference, or it has another type.
 #[cold]
 #[inline(never)]
-fn lookup_fault<V: TableRow>(
-    found: Option<&'static V>,
-    vr: ValueReference,
-    kind: V::Kind,
-) -> Fault {
-    match found {
+fn lookup_fault<V: TableRow>(table: &'static [V], vr: ValueReference, kind: V::Kind) -> Fault {
+    match row(table, vr) {
         None => Fault::UnknownValueReference {
             vr,
             kind: kind.to_string(),
