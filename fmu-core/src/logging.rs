@@ -39,11 +39,12 @@ impl<S: LogSink> Logger<S> {
         &self.instance_name
     }
 
-    /// Whether a debug (OK) message of this category would be sent.
+    /// Whether a debug (OK) message of this category would be sent. Every call asks it (for
+    /// logCalls), so the names are compared by address first: the constants share theirs.
     pub fn enabled(&self, category: LogCategory) -> bool {
         LOG_CATEGORIES
             .iter()
-            .position(|c| *c == category)
+            .position(|c| std::ptr::eq(c.name, category.name) || c.name == category.name)
             .is_some_and(|i| self.debug[i])
     }
 
