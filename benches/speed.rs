@@ -37,7 +37,7 @@ fn through_the_c_abi() -> f64 {
         assert_eq!(fmu.exit_init(), fmi2Status::fmi2OK);
         let mut values = [0.0; OUTPUTS.len()];
         let h = 1.0 / CWRU_SAMPLE_RATE;
-        let start = thread_cpu_seconds();
+        let start = harness::thread_cpu_seconds();
         for k in 0..12_000 {
             // SAFETY: a live instance, arrays of the stated lengths.
             unsafe {
@@ -51,21 +51,10 @@ fn through_the_c_abi() -> f64 {
                 );
             }
         }
-        best = best.min(thread_cpu_seconds() - start);
+        best = best.min(harness::thread_cpu_seconds() - start);
         assert!(values[4].is_finite());
     }
     best
-}
-
-/// CPU time of this thread \[s\]: on a shared machine it is less disturbed than the wall clock.
-fn thread_cpu_seconds() -> f64 {
-    let mut ts = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: clock_gettime writes one timespec through a valid pointer.
-    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
 }
 
 fn simulate(
@@ -79,7 +68,7 @@ fn simulate(
     let mut result = None;
     for _ in 0..REPEATS {
         let start = Instant::now();
-        let cpu_start = thread_cpu_seconds();
+        let cpu_start = harness::thread_cpu_seconds();
         let mut sim = Simulation::new(
             params,
             inputs,
@@ -93,7 +82,7 @@ fn simulate(
         .expect("valid case");
         let out = run_sampled(&mut sim, 1.0 / CWRU_SAMPLE_RATE, 12_000, |_| inputs)
             .expect("run completes");
-        let cpu = thread_cpu_seconds() - cpu_start;
+        let cpu = harness::thread_cpu_seconds() - cpu_start;
         wall_best = wall_best.min(start.elapsed().as_secs_f64());
         best = best.min(cpu);
         result = Some((out, sim.solver_stats()));

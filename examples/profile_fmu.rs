@@ -25,17 +25,6 @@ const STEP: f64 = 1.0 / CWRU_SAMPLE_RATE;
 
 type Row = [f64; REAL_OUTPUTS.len()];
 
-/// CPU time of this thread \[s\].
-fn thread_cpu_seconds() -> f64 {
-    let mut ts = libc::timespec {
-        tv_sec: 0,
-        tv_nsec: 0,
-    };
-    // SAFETY: clock_gettime writes one timespec through a valid pointer.
-    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
-}
-
 /// FNV-1a over the bits of every value.
 fn hash<'a>(rows: impl Iterator<Item = &'a [f64]>) -> u64 {
     let mut h = 0xcbf2_9ce4_8422_2325_u64;
@@ -94,9 +83,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let settings = SimulationSettings::default();
         let mut sim = Simulation::new(BearingParams::default(), Inputs::default(), settings, 0.0)?;
         let mut rows = Vec::with_capacity(POINTS);
-        let start = thread_cpu_seconds();
+        let start = harness::thread_cpu_seconds();
         native_points(&mut sim, &mut rows)?;
-        let ms = (thread_cpu_seconds() - start) * 1e3;
+        let ms = (harness::thread_cpu_seconds() - start) * 1e3;
         // The harness's column order starts with the 17 Real outputs.
         let values: Vec<Vec<f64>> = rows.iter().map(harness::core_outputs).collect();
         let digest = hash(values.iter().map(|v| &v[..REAL_OUTPUTS.len()]));
@@ -129,9 +118,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         0
     };
     let mut rows = Vec::with_capacity(POINTS);
-    let start = thread_cpu_seconds();
+    let start = harness::thread_cpu_seconds();
     c_abi_points(fmu.c, (&input_vrs, &inputs[..n_inputs]), &mut rows)?;
-    let ms = (thread_cpu_seconds() - start) * 1e3;
+    let ms = (harness::thread_cpu_seconds() - start) * 1e3;
     let digest = hash(rows.iter().map(|r| &r[..]));
     println!("C ABI: {POINTS} points in {ms:.2} ms CPU, outputs hash {digest:016x}");
     Ok(())
