@@ -22,18 +22,19 @@ integer_enum! {
 /// Which embedded pair the adaptive solver uses.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 pub enum AdaptiveMethod {
-    /// Dormand–Prince 5(4), landing on every communication point. Measured on 1 s at 12 kHz,
-    /// tolerance 1e-6: case 1 in 220k evaluations (ax error 1.5e-5 of its peak); 15,500 rpm with
-    /// W = 2 mm in 452k (1.4e-4).
+    /// Dormand–Prince 5(4), landing on every communication point: about twice the per-regime
+    /// method's evaluations on case 1, slightly fewer CPU seconds at 15,500 rpm with W = 2 mm
+    /// (docs/PERFORMANCE.md has the counts).
     DormandPrince5,
-    /// Dormand–Prince 8(5,3): 160k evaluations on case 1 (2.9e-5), but 522k with 41 % of its
-    /// steps rejected at 15,500 rpm, W = 2 mm, and an error of 9.4e-4 of the peak there: the
-    /// impacts of a wide defect are too rough for an eighth-order method.
+    /// Dormand–Prince 8(5,3): few steps on smooth stretches, but at 15,500 rpm with W = 2 mm it
+    /// rejects about 40 % of its steps and comes near the 1e-3 accuracy limit: the impacts of a
+    /// wide defect are too rough for an eighth-order method (docs/PERFORMANCE.md).
     DormandPrince853,
     /// Per regime, the default: Dormand–Prince 8(5,3) between defect passes, where the solution
     /// is smooth, and 5(4) across them, with steps that cross communication points (the state at
     /// a point is interpolated from the step that covers it) and an error norm balanced through
-    /// the contact resonance (`regime.rs`). Case 1: 109k evaluations (1.2e-5).
+    /// the contact resonance (`regime.rs`); a retry after a rejected step ends at the predicted
+    /// ball contact change (`contact_events.rs`). The counts: docs/PERFORMANCE.md.
     #[default]
     PerRegime,
 }
@@ -72,7 +73,8 @@ impl Default for SimulationSettings {
 /// Displacement scale \[m\] of the error norm: the adaptive solver keeps each step's position
 /// error below `tolerance` × this. A scale, not |x|: the ring's static offset (tens of µm) carries
 /// no information about the vibration, and a tolerance relative to it let the x-acceleration drift
-/// by 6e-3 of its peak in case 3 at 1e-6, against 9e-5 with this norm (measured).
+/// by 6e-3 of its peak in case 3 at 1e-6, about a hundred times what this norm gives (measured;
+/// docs/MODEL.md section 9 has today's figure).
 pub const DISPLACEMENT_SCALE: f64 = 1e-6;
 /// Velocity scale \[m/s\] of the error norm: the displacement scale at 1000 rad/s.
 pub const VELOCITY_SCALE: f64 = 1e-3;
