@@ -25,17 +25,6 @@ const STEP: f64 = 1.0 / CWRU_SAMPLE_RATE;
 
 type Row = [f64; REAL_OUTPUTS.len()];
 
-/// FNV-1a over the bits of every value.
-fn hash<'a>(rows: impl Iterator<Item = &'a [f64]>) -> u64 {
-    let mut h = 0xcbf2_9ce4_8422_2325_u64;
-    for v in rows.flatten() {
-        for byte in v.to_bits().to_le_bytes() {
-            h = (h ^ u64::from(byte)).wrapping_mul(0x100_0000_01b3);
-        }
-    }
-    h
-}
-
 /// The steps through the C ABI, each point's outputs into `rows` (allocated beforehand); before
 /// each step `inputs` (value references and values), if any.
 #[inline(never)]
@@ -88,7 +77,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let ms = (harness::thread_cpu_seconds() - start) * 1e3;
         // The harness's column order starts with the 17 Real outputs.
         let values: Vec<Vec<f64>> = rows.iter().map(harness::core_outputs).collect();
-        let digest = hash(values.iter().map(|v| &v[..REAL_OUTPUTS.len()]));
+        let digest = harness::output_hash(values.iter().map(|v| &v[..REAL_OUTPUTS.len()]));
         println!("native: {POINTS} points in {ms:.2} ms CPU, outputs hash {digest:016x}");
         return Ok(());
     }
@@ -121,7 +110,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let start = harness::thread_cpu_seconds();
     c_abi_points(fmu.c, (&input_vrs, &inputs[..n_inputs]), &mut rows)?;
     let ms = (harness::thread_cpu_seconds() - start) * 1e3;
-    let digest = hash(rows.iter().map(|r| &r[..]));
+    let digest = harness::output_hash(rows.iter().map(|r| &r[..]));
     println!("C ABI: {POINTS} points in {ms:.2} ms CPU, outputs hash {digest:016x}");
     Ok(())
 }

@@ -137,6 +137,35 @@ pub trait Tableau: Clone + Copy + std::fmt::Debug + PartialEq + Default + 'stati
     }
 }
 
+/// The trial step of an explicit pair with its stages written out (inside
+/// [`Tableau::attempt`]): `attempt_written_out!(Pair, f, start, [stage rows], B)`, a row per
+/// stage 2..=s as the (index, weight) terms of its nonzero weights ([`nonzero_terms`]), `B` the
+/// solution's weights over every stage. With constant row lengths each sum is unrolled; the
+/// generic loop of [`Tableau::attempt`] costs 8–11 % more instructions a simulated second on the
+/// bearing, for the same operations in the same order.
+macro_rules! attempt_written_out {
+    ($pair:ty, $f:expr, $start:expr, [$($row:expr),+ $(,)?], $b:expr) => {{
+        use $crate::adaptive::{error_norm, stage_state, stage_state_over, Tableau, Trial};
+        let (f, start) = ($f, $start);
+        let (t, h, y) = (start.t, start.h, start.y);
+        let mut k = [*start.k1; { $b.len() + 1 }];
+        let mut stage = 1;
+        $(
+            let at = t + <$pair as Tableau>::C[stage] * h;
+            k[stage] = f(at, &stage_state_over(y, h, &$row, &k[..stage]));
+            stage += 1;
+        )+
+        let y_new = stage_state(y, h, &$b, &k[..stage]);
+        k[stage] = f(start.t_new, &y_new);
+        Trial {
+            error: error_norm::<$pair, N>(&k, start, &y_new),
+            y: y_new,
+            f: k[stage],
+        }
+    }};
+}
+pub(crate) use attempt_written_out;
+
 /// The scaled RMS error of a step from `start` to `y_new` with stages `k` (see [`Tableau::E`]).
 #[inline(always)]
 pub(super) fn error_norm<T: Tableau, const N: usize>(
@@ -199,6 +228,59 @@ pub(super) fn stage_state<const N: usize>(
         out.v[i] += h * dv;
     }
     out
+}
+
+/// [`stage_state`] for a stage, not the solution, over the terms of nonzero weight only
+/// (`terms`: (stage index, weight), from [`nonzero_terms`]). Bit-identical while the stages are
+/// finite: each sum starts at +0, a sum is −0 (rounding to nearest) only if both terms are, so no
+/// partial sum is ever −0, and adding ±0 to a value that is not −0 leaves it unchanged. A
+/// non-finite stage left out here still makes the solution non-finite, since the solution
+/// ([`stage_state`]) takes every stage, zeros included: the trial is rejected as before.
+#[inline(always)]
+pub(super) fn stage_state_over<const N: usize>(
+    y: &MotionState<N>,
+    h: f64,
+    terms: &[(usize, f64)],
+    k: &[Derivative<N>],
+) -> MotionState<N> {
+    let mut out = *y;
+    for i in 0..N {
+        let (mut dq, mut dv) = (0.0, 0.0);
+        for &(j, aj) in terms {
+            dq += aj * k[j].q[i];
+            dv += aj * k[j].v[i];
+        }
+        out.q[i] += h * dq;
+        out.v[i] += h * dv;
+    }
+    out
+}
+
+/// How many of `row`'s weights are not zero: the length of [`nonzero_terms`]'s array.
+pub(super) const fn nonzero_count(row: &[f64]) -> usize {
+    let (mut count, mut j) = (0, 0);
+    while j < row.len() {
+        if row[j] != 0.0 {
+            count += 1;
+        }
+        j += 1;
+    }
+    count
+}
+
+/// The (index, weight) pairs of `row`'s nonzero weights, in order; `M` = [`nonzero_count`].
+pub(super) const fn nonzero_terms<const M: usize>(row: &[f64]) -> [(usize, f64); M] {
+    let mut terms = [(0, 0.0); M];
+    let (mut n, mut j) = (0, 0);
+    while j < row.len() {
+        if row[j] != 0.0 {
+            terms[n] = (j, row[j]);
+            n += 1;
+        }
+        j += 1;
+    }
+    assert!(n == M, "M must be the row's nonzero count");
+    terms
 }
 
 /// What the method carries from one call to the next: the step-size proposal, the controller's

@@ -3,7 +3,11 @@
 //! is the next step's first (twelve evaluations per step); eighth-order solution, error from the
 //! blend of fifth- and third-order estimates of DOP853.
 
-use super::adaptive::{Control, Tableau};
+use super::adaptive::{
+    attempt_written_out, nonzero_count, nonzero_terms, Control, Derivative, StepStart, Tableau,
+    Trial,
+};
+use super::MotionState;
 
 /// Dormand–Prince 8(5,3).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -24,88 +28,99 @@ const C: [f64; 12] = [
     0.8571428571428571,
     1.0,
 ];
-/// Stage coefficients a_ij, rows 2..=12.
-const A: [&[f64]; 11] = [
-    &[0.05260015195876773],
-    &[0.0197250569845379, 0.0591751709536137],
-    &[0.02958758547680685, 0.0, 0.08876275643042054],
-    &[
-        0.2413651341592667,
-        0.0,
-        -0.8845494793282861,
-        0.924834003261792,
-    ],
-    &[
-        0.037037037037037035,
-        0.0,
-        0.0,
-        0.17082860872947386,
-        0.12546768756682242,
-    ],
-    &[
-        0.037109375,
-        0.0,
-        0.0,
-        0.17025221101954405,
-        0.06021653898045596,
-        -0.017578125,
-    ],
-    &[
-        0.03709200011850479,
-        0.0,
-        0.0,
-        0.17038392571223998,
-        0.10726203044637328,
-        -0.015319437748624402,
-        0.008273789163814023,
-    ],
-    &[
-        0.6241109587160757,
-        0.0,
-        0.0,
-        -3.3608926294469414,
-        -0.868219346841726,
-        27.59209969944671,
-        20.154067550477894,
-        -43.48988418106996,
-    ],
-    &[
-        0.47766253643826434,
-        0.0,
-        0.0,
-        -2.4881146199716677,
-        -0.590290826836843,
-        21.230051448181193,
-        15.279233632882423,
-        -33.28821096898486,
-        -0.020331201708508627,
-    ],
-    &[
-        -0.9371424300859873,
-        0.0,
-        0.0,
-        5.186372428844064,
-        1.0914373489967295,
-        -8.149787010746927,
-        -18.52006565999696,
-        22.739487099350505,
-        2.4936055526796523,
-        -3.0467644718982196,
-    ],
-    &[
-        2.273310147516538,
-        0.0,
-        0.0,
-        -10.53449546673725,
-        -2.0008720582248625,
-        -17.9589318631188,
-        27.94888452941996,
-        -2.8589982771350235,
-        -8.87285693353063,
-        12.360567175794303,
-        0.6433927460157636,
-    ],
+/// Stage coefficients a_ij of rows 2..=12 (row i has i − 1 of them).
+const A2: [f64; 1] = [0.05260015195876773];
+const A3: [f64; 2] = [0.0197250569845379, 0.0591751709536137];
+const A4: [f64; 3] = [0.02958758547680685, 0.0, 0.08876275643042054];
+const A5: [f64; 4] = [
+    0.2413651341592667,
+    0.0,
+    -0.8845494793282861,
+    0.924834003261792,
 ];
+const A6: [f64; 5] = [
+    0.037037037037037035,
+    0.0,
+    0.0,
+    0.17082860872947386,
+    0.12546768756682242,
+];
+const A7: [f64; 6] = [
+    0.037109375,
+    0.0,
+    0.0,
+    0.17025221101954405,
+    0.06021653898045596,
+    -0.017578125,
+];
+const A8: [f64; 7] = [
+    0.03709200011850479,
+    0.0,
+    0.0,
+    0.17038392571223998,
+    0.10726203044637328,
+    -0.015319437748624402,
+    0.008273789163814023,
+];
+const A9: [f64; 8] = [
+    0.6241109587160757,
+    0.0,
+    0.0,
+    -3.3608926294469414,
+    -0.868219346841726,
+    27.59209969944671,
+    20.154067550477894,
+    -43.48988418106996,
+];
+const A10: [f64; 9] = [
+    0.47766253643826434,
+    0.0,
+    0.0,
+    -2.4881146199716677,
+    -0.590290826836843,
+    21.230051448181193,
+    15.279233632882423,
+    -33.28821096898486,
+    -0.020331201708508627,
+];
+const A11: [f64; 10] = [
+    -0.9371424300859873,
+    0.0,
+    0.0,
+    5.186372428844064,
+    1.0914373489967295,
+    -8.149787010746927,
+    -18.52006565999696,
+    22.739487099350505,
+    2.4936055526796523,
+    -3.0467644718982196,
+];
+const A12: [f64; 11] = [
+    2.273310147516538,
+    0.0,
+    0.0,
+    -10.53449546673725,
+    -2.0008720582248625,
+    -17.9589318631188,
+    27.94888452941996,
+    -2.8589982771350235,
+    -8.87285693353063,
+    12.360567175794303,
+    0.6433927460157636,
+];
+/// The rows' nonzero terms (index, a_ij): what a stage state sums.
+const STAGE2: [(usize, f64); nonzero_count(&A2)] = nonzero_terms(&A2);
+const STAGE3: [(usize, f64); nonzero_count(&A3)] = nonzero_terms(&A3);
+const STAGE4: [(usize, f64); nonzero_count(&A4)] = nonzero_terms(&A4);
+const STAGE5: [(usize, f64); nonzero_count(&A5)] = nonzero_terms(&A5);
+const STAGE6: [(usize, f64); nonzero_count(&A6)] = nonzero_terms(&A6);
+const STAGE7: [(usize, f64); nonzero_count(&A7)] = nonzero_terms(&A7);
+const STAGE8: [(usize, f64); nonzero_count(&A8)] = nonzero_terms(&A8);
+const STAGE9: [(usize, f64); nonzero_count(&A9)] = nonzero_terms(&A9);
+const STAGE10: [(usize, f64); nonzero_count(&A10)] = nonzero_terms(&A10);
+const STAGE11: [(usize, f64); nonzero_count(&A11)] = nonzero_terms(&A11);
+const STAGE12: [(usize, f64); nonzero_count(&A12)] = nonzero_terms(&A12);
+const A: [&[f64]; 11] = [&A2, &A3, &A4, &A5, &A6, &A7, &A8, &A9, &A10, &A11, &A12];
 /// Eighth-order weights.
 const B: [f64; 12] = [
     0.054293734116568765,
@@ -153,4 +168,159 @@ impl Tableau for Dop853 {
     const B: &'static [f64] = &B;
     const E: &'static [f64] = &E5;
     const E_LOW: Option<&'static [f64]> = Some(&E3);
+
+    /// The stages written out (see `attempt_written_out`), less the stages' terms of zero weight
+    /// (16 of the 66; bit-identical, see `stage_state_over`).
+    #[inline(always)]
+    fn attempt<const N: usize>(
+        f: &mut impl FnMut(f64, &MotionState<N>) -> Derivative<N>,
+        start: &StepStart<N>,
+    ) -> Trial<N> {
+        attempt_written_out!(
+            Self,
+            f,
+            start,
+            [
+                STAGE2, STAGE3, STAGE4, STAGE5, STAGE6, STAGE7, STAGE8, STAGE9, STAGE10, STAGE11,
+                STAGE12,
+            ],
+            B
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::adaptive::{is_finite, AdaptiveSettings, ErrorScale};
+
+    /// Dop853's coefficients through the generic stage loop of [`Tableau::attempt`].
+    #[derive(Clone, Copy, Debug, Default, PartialEq)]
+    struct GenericLoop;
+
+    impl Tableau for GenericLoop {
+        const CONTROL: Control = Dop853::CONTROL;
+        const C: &'static [f64] = Dop853::C;
+        const A: &'static [&'static [f64]] = Dop853::A;
+        const B: &'static [f64] = Dop853::B;
+        const E: &'static [f64] = Dop853::E;
+        const E_LOW: Option<&'static [f64]> = Dop853::E_LOW;
+    }
+
+    /// A two-DOF system with a one-sided Hertz contact (a kink in q̈), or NaN in q̈ at the
+    /// `nan_at`-th call. It turns a NaN state into a finite derivative (`f64::max` and `min`
+    /// drop a NaN), so a NaN stage is caught only where a weight, zero or not, passes it on.
+    fn system(nan_at: Option<usize>) -> impl FnMut(f64, &MotionState<2>) -> Derivative<2> {
+        let mut calls = 0;
+        #[allow(clippy::manual_clamp)] // clamp keeps a NaN
+        let absorb = |x: f64| x.max(-1e6).min(1e6);
+        move |t, y: &MotionState<2>| {
+            calls += 1;
+            let y = MotionState {
+                q: y.q.map(absorb),
+                v: y.v.map(absorb),
+            };
+            let deflection = (y.q[0] - 0.1).max(0.0);
+            let a = [
+                -1e3 * deflection * deflection.sqrt() - y.q[1] * t.cos(),
+                -4.0 * y.q[1] + y.q[0].sin() - 0.3 * y.v[1],
+            ];
+            MotionState {
+                q: y.v,
+                v: if nan_at == Some(calls) {
+                    [f64::NAN, a[1]]
+                } else {
+                    a
+                },
+            }
+        }
+    }
+
+    /// The trials of both versions from (t, y) with step h.
+    fn both(t: f64, h: f64, y: &MotionState<2>, nan_at: Option<usize>) -> [Trial<2>; 2] {
+        let settings = AdaptiveSettings::default();
+        let scale = ErrorScale {
+            settings: &settings,
+            weights: [(1.0, 1.0), (1.0, 1.0)],
+        };
+        let k1 = system(None)(t, y);
+        let start = StepStart {
+            t,
+            h,
+            t_new: t + h,
+            y,
+            k1: &k1,
+            scale: &scale,
+        };
+        [
+            Dop853::attempt(&mut system(nan_at), &start),
+            GenericLoop::attempt(&mut system(nan_at), &start),
+        ]
+    }
+
+    fn bits(trial: &Trial<2>) -> Vec<u64> {
+        let values = [trial.y.q, trial.y.v, trial.f.q, trial.f.v];
+        let mut bits: Vec<u64> = values.iter().flatten().map(|x| x.to_bits()).collect();
+        bits.push(trial.error.to_bits());
+        bits
+    }
+
+    #[test]
+    fn written_out_stages_match_the_generic_loop_bit_for_bit() {
+        let mut checked = 0;
+        for (i, h) in [1e-4, 3e-3, 0.05, 0.4].into_iter().enumerate() {
+            for j in 0..25 {
+                let phase = f64::from(j) * 0.7 + i as f64;
+                let y = MotionState {
+                    q: [0.1 + 0.05 * phase.sin(), phase.cos()],
+                    v: [2.0 * (1.3 * phase).cos(), -0.5 * phase],
+                };
+                let [written_out, generic] = both(0.2 * phase, h, &y, None);
+                assert!(is_finite(&written_out.y) && written_out.error.is_finite());
+                assert_eq!(bits(&written_out), bits(&generic), "h {h}, state {y:?}");
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, 100);
+    }
+
+    #[test]
+    fn a_non_finite_stage_blows_the_trial_up_as_in_the_generic_loop() {
+        let y = MotionState {
+            q: [0.12, 0.3],
+            v: [1.0, -0.2],
+        };
+        // Calls 1..=11 are stages 2..=12 (stages 2 to 5 have zero weights in later rows), 12 is
+        // the new point.
+        for call in 1..=12 {
+            for trial in both(0.0, 0.01, &y, Some(call)) {
+                let blown_up =
+                    !(trial.error.is_finite() && is_finite(&trial.y) && is_finite(&trial.f));
+                assert!(blown_up, "NaN at call {call} went unnoticed");
+            }
+        }
+    }
+
+    #[test]
+    fn nonzero_terms_keep_the_order_and_leave_out_only_zeros() {
+        assert_eq!(STAGE6, [(0, A6[0]), (3, A6[3]), (4, A6[4])]);
+        for (row, terms) in A.iter().zip([
+            &STAGE2[..],
+            &STAGE3,
+            &STAGE4,
+            &STAGE5,
+            &STAGE6,
+            &STAGE7,
+            &STAGE8,
+            &STAGE9,
+            &STAGE10,
+            &STAGE11,
+            &STAGE12,
+        ]) {
+            let zeros = row.iter().filter(|&&a| a == 0.0).count();
+            assert_eq!(terms.len() + zeros, row.len());
+            assert!(terms.windows(2).all(|w| w[0].0 < w[1].0));
+            assert!(terms.iter().all(|&(j, a)| row[j] == a && a != 0.0));
+        }
+    }
 }

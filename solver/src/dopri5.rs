@@ -2,7 +2,10 @@
 //! seven stages, first same as last, so six evaluations per step; fifth-order solution with a
 //! fourth-order embedded estimate.
 
-use super::adaptive::{error_norm, stage_state, Control, Derivative, StepStart, Tableau, Trial};
+use super::adaptive::{
+    attempt_written_out, nonzero_count, nonzero_terms, Control, Derivative, StepStart, Tableau,
+    Trial,
+};
 use super::MotionState;
 
 /// Dormand–Prince 5(4).
@@ -26,6 +29,12 @@ const A6: [f64; 5] = [
     49.0 / 176.0,
     -5103.0 / 18656.0,
 ];
+/// The rows' nonzero terms (index, a_ij): all of them.
+const STAGE2: [(usize, f64); nonzero_count(&A2)] = nonzero_terms(&A2);
+const STAGE3: [(usize, f64); nonzero_count(&A3)] = nonzero_terms(&A3);
+const STAGE4: [(usize, f64); nonzero_count(&A4)] = nonzero_terms(&A4);
+const STAGE5: [(usize, f64); nonzero_count(&A5)] = nonzero_terms(&A5);
+const STAGE6: [(usize, f64); nonzero_count(&A6)] = nonzero_terms(&A6);
 /// Fifth-order weights (stage 2 has weight 0).
 const B: [f64; 6] = [
     35.0 / 384.0,
@@ -57,26 +66,12 @@ impl Tableau for Dopri5 {
     const E: &'static [f64] = &E;
     const E_LOW: Option<&'static [f64]> = None;
 
-    /// The stages written out: with constant row lengths the step costs 8 % fewer instructions
-    /// than the generic loop (callgrind, 15,500 rpm with W = 2 mm).
+    /// The stages written out (see `attempt_written_out`; the rows have no zero weights).
     #[inline(always)]
     fn attempt<const N: usize>(
         f: &mut impl FnMut(f64, &MotionState<N>) -> Derivative<N>,
         start: &StepStart<N>,
     ) -> Trial<N> {
-        let (t, h, y) = (start.t, start.h, start.y);
-        let mut k = [*start.k1; 7];
-        k[1] = f(t + C[1] * h, &stage_state(y, h, &A2, &k[..1]));
-        k[2] = f(t + C[2] * h, &stage_state(y, h, &A3, &k[..2]));
-        k[3] = f(t + C[3] * h, &stage_state(y, h, &A4, &k[..3]));
-        k[4] = f(t + C[4] * h, &stage_state(y, h, &A5, &k[..4]));
-        k[5] = f(t + C[5] * h, &stage_state(y, h, &A6, &k[..5]));
-        let y_new = stage_state(y, h, &B, &k[..6]);
-        k[6] = f(start.t_new, &y_new);
-        Trial {
-            error: error_norm::<Self, N>(&k, start, &y_new),
-            y: y_new,
-            f: k[6],
-        }
+        attempt_written_out!(Self, f, start, [STAGE2, STAGE3, STAGE4, STAGE5, STAGE6], B)
     }
 }

@@ -91,6 +91,17 @@ pub fn core_outputs(o: &Outputs) -> Vec<f64> {
     ]
 }
 
+/// FNV-1a over the bits of every value: equal hashes of two runs' outputs show equal bits.
+pub fn output_hash<'a>(rows: impl Iterator<Item = &'a [f64]>) -> u64 {
+    let mut h = 0xcbf2_9ce4_8422_2325_u64;
+    for v in rows.flatten() {
+        for byte in v.to_bits().to_le_bytes() {
+            h = (h ^ u64::from(byte)).wrapping_mul(0x100_0000_01b3);
+        }
+    }
+    h
+}
+
 /// A model as a host sees it: through which functions it is called.
 pub trait Hosted: FmuModel {
     fn functions() -> Functions {
