@@ -221,17 +221,23 @@ impl<const N: usize, S: Tableau, R: Tableau> Crossing<N, S, R> {
             h = (t_end - t).max(1e-9);
         }
         h = h.min(self.settings.max_step);
-        let mut sizer = StepSizer {
-            control: S::CONTROL,
-            last_rejected: false,
-        };
-        loop {
-            let rough = piece.rough;
-            sizer.control = if piece.low_order {
+        let control = |piece: &Piece| {
+            if piece.low_order {
                 R::CONTROL
             } else {
                 S::CONTROL
-            };
+            }
+        };
+        let mut sizer = StepSizer {
+            control: control(&piece),
+            last_rejected: false,
+        };
+        let scale = ErrorScale {
+            settings: &self.settings,
+            weights,
+        };
+        loop {
+            let rough = piece.rough;
             spend_step(step_budget, t)?;
             check_step_size(t, h)?;
             let proposal = h;
@@ -246,10 +252,6 @@ impl<const N: usize, S: Tableau, R: Tableau> Crossing<N, S, R> {
             .unwrap_or(piece.end);
             let (step, t_new, landing) = toward(t, h, target);
             h = step;
-            let scale = ErrorScale {
-                settings: &self.settings,
-                weights,
-            };
             let mut evaluations = 0;
             let mut f = |ts, ys: &MotionState<N>| {
                 evaluations += 1;
@@ -292,28 +294,29 @@ impl<const N: usize, S: Tableau, R: Tableau> Crossing<N, S, R> {
                     continue;
                 }
             };
-            let segment = Segment {
+            h = h_next.min(scale.settings.max_step);
+            controller.next_step = h;
+            // Written in place: a copy of the segment into the memory costs a memcpy call.
+            let segment = self.memory.segment.insert(Segment {
                 t0: t,
                 y0: y,
                 f0: k1,
                 t1: t_new,
                 y1: trial.y,
                 f1: trial.f,
-            };
-            self.memory.segment = Some(segment);
-            (t, y, k1) = (t_new, trial.y, trial.f);
-            h = h_next.min(self.settings.max_step);
-            controller.next_step = h;
-            if t >= t_end {
+            });
+            if t_new >= t_end {
                 return Ok(segment.interpolate(t_end));
             }
+            (t, y, k1) = (t_new, trial.y, trial.f);
             if landing && t_new == piece.end {
                 piece = landings.next_after(t);
+                sizer.control = control(&piece);
                 if piece.rough != rough {
                     // A piece of the other kind continues with its own last step size.
                     let next = self.controller(piece.rough).next_step;
                     if next > 0.0 && next.is_finite() {
-                        h = next.min(self.settings.max_step);
+                        h = next.min(scale.settings.max_step);
                     }
                     sizer.last_rejected = false;
                 }
