@@ -138,14 +138,17 @@ pub trait Tableau: Clone + Copy + std::fmt::Debug + PartialEq + Default + 'stati
 }
 
 /// The trial step of an explicit pair with its stages written out (inside
-/// [`Tableau::attempt`]): `attempt_written_out!(Pair, f, start, [stage rows], B)`, a row per
-/// stage 2..=s as the (index, weight) terms of its nonzero weights ([`nonzero_terms`]), `B` the
-/// solution's weights over every stage. With constant row lengths each sum is unrolled; the
+/// [`Tableau::attempt`]): `attempt_written_out!(Pair, f, start, [stage rows], B, E, E_LOW)`, a
+/// row per stage 2..=s as the (index, weight) terms of its nonzero weights ([`nonzero_terms`]),
+/// `B` the solution's weights over every stage, `E` and `E_LOW` (an `Option`) the error's
+/// nonzero terms (see [`error_norm_over`]). With constant row lengths each sum is unrolled; the
 /// generic loop of [`Tableau::attempt`] costs 8–11 % more instructions a simulated second on the
 /// bearing, for the same operations in the same order.
 macro_rules! attempt_written_out {
-    ($pair:ty, $f:expr, $start:expr, [$($row:expr),+ $(,)?], $b:expr) => {{
-        use $crate::adaptive::{error_norm, stage_state, stage_state_over, Tableau, Trial};
+    (
+        $pair:ty, $f:expr, $start:expr, [$($row:expr),+ $(,)?], $b:expr, $e:expr, $e_low:expr
+    ) => {{
+        use $crate::adaptive::{error_norm_over, stage_state, stage_state_over, Tableau, Trial};
         let (f, start) = ($f, $start);
         let (t, h, y) = (start.t, start.h, start.y);
         let mut k = [*start.k1; { $b.len() + 1 }];
@@ -158,7 +161,7 @@ macro_rules! attempt_written_out {
         let y_new = stage_state(y, h, &$b, &k[..stage]);
         k[stage] = f(start.t_new, &y_new);
         Trial {
-            error: error_norm::<$pair, N>(&k, start, &y_new),
+            error: error_norm_over(&k, start, &y_new, &$e[..], $e_low),
             y: y_new,
             f: k[stage],
         }
@@ -173,30 +176,68 @@ pub(super) fn error_norm<T: Tableau, const N: usize>(
     start: &StepStart<N>,
     y_new: &MotionState<N>,
 ) -> f64 {
-    let h = start.h;
-    let weighted = |e: &[f64], i: usize| {
+    error_norm_over(k, start, y_new, T::E, T::E_LOW)
+}
+
+/// Weights over the stages: one per stage (`[f64]`), or the (index, weight) terms of the nonzero
+/// ones (`[(usize, f64)]`, from [`nonzero_terms`]).
+pub(super) trait StageWeights {
+    /// (Σ_j w_j k_j.q\[i\], Σ_j w_j k_j.v\[i\]), the terms in stage order from +0.
+    fn sums<const N: usize>(&self, k: &[Derivative<N>], i: usize) -> (f64, f64);
+}
+
+impl StageWeights for [f64] {
+    #[inline(always)]
+    fn sums<const N: usize>(&self, k: &[Derivative<N>], i: usize) -> (f64, f64) {
         let (mut q, mut v) = (0.0, 0.0);
-        for (ej, kj) in e.iter().zip(k) {
-            q += ej * kj.q[i];
-            v += ej * kj.v[i];
+        for (wj, kj) in self.iter().zip(k) {
+            q += wj * kj.q[i];
+            v += wj * kj.v[i];
         }
         (q, v)
-    };
+    }
+}
+
+impl StageWeights for [(usize, f64)] {
+    #[inline(always)]
+    fn sums<const N: usize>(&self, k: &[Derivative<N>], i: usize) -> (f64, f64) {
+        let (mut q, mut v) = (0.0, 0.0);
+        for &(j, wj) in self {
+            q += wj * k[j].q[i];
+            v += wj * k[j].v[i];
+        }
+        (q, v)
+    }
+}
+
+/// [`error_norm`] with the error weights `e` and `e_low` given as [`StageWeights`]. Terms of
+/// zero weight may be left out (bit-identical while the stages are finite, as in
+/// [`stage_state_over`]) when `y_new` takes every stage: a non-finite stage then makes the trial
+/// blow up whatever the error.
+#[inline(always)]
+pub(super) fn error_norm_over<W: StageWeights + ?Sized, const N: usize>(
+    k: &[Derivative<N>],
+    start: &StepStart<N>,
+    y_new: &MotionState<N>,
+    e: &W,
+    e_low: Option<&W>,
+) -> f64 {
+    let h = start.h;
     let (mut sum, mut sum_low) = (0.0, 0.0);
     for i in 0..N {
         let (sq, sv) = start.scale.scale(i, start.y, y_new);
-        let (eq, ev) = weighted(T::E, i);
-        match T::E_LOW {
+        let (eq, ev) = e.sums(k, i);
+        match e_low {
             None => sum += (h * eq / sq).powi(2) + (h * ev / sv).powi(2),
             Some(low) => {
-                let (lq, lv) = weighted(low, i);
+                let (lq, lv) = low.sums(k, i);
                 sum += (eq / sq).powi(2) + (ev / sv).powi(2);
                 sum_low += (lq / sq).powi(2) + (lv / sv).powi(2);
             }
         }
     }
     let components = (2 * N) as f64;
-    match T::E_LOW {
+    match e_low {
         None => (sum / components).sqrt(),
         Some(_) => {
             let denominator = sum + 0.01 * sum_low;
@@ -502,6 +543,120 @@ mod tests {
     use super::*;
     use crate::test_problems::LinearOscillator;
     use crate::Jacobian;
+
+    /// A pair's coefficients through the generic stage loop of [`Tableau::attempt`].
+    #[derive(Clone, Copy, Debug, Default, PartialEq)]
+    struct GenericLoop<T>(PhantomData<T>);
+
+    impl<T: Tableau> Tableau for GenericLoop<T> {
+        const CONTROL: Control = T::CONTROL;
+        const C: &'static [f64] = T::C;
+        const A: &'static [&'static [f64]] = T::A;
+        const B: &'static [f64] = T::B;
+        const E: &'static [f64] = T::E;
+        const E_LOW: Option<&'static [f64]> = T::E_LOW;
+    }
+
+    /// A two-DOF system with a one-sided Hertz contact (a kink in q̈), or NaN in q̈ at the
+    /// `nan_at`-th call. It turns a NaN state into a finite derivative (`f64::max` and `min`
+    /// drop a NaN), so a NaN stage is caught only where a weight, zero or not, passes it on.
+    fn system(nan_at: Option<usize>) -> impl FnMut(f64, &MotionState<2>) -> Derivative<2> {
+        let mut calls = 0;
+        #[allow(clippy::manual_clamp)] // clamp keeps a NaN
+        let absorb = |x: f64| x.max(-1e6).min(1e6);
+        move |t, y: &MotionState<2>| {
+            calls += 1;
+            let y = MotionState {
+                q: y.q.map(absorb),
+                v: y.v.map(absorb),
+            };
+            let deflection = (y.q[0] - 0.1).max(0.0);
+            let a = [
+                -1e3 * deflection * deflection.sqrt() - y.q[1] * t.cos(),
+                -4.0 * y.q[1] + y.q[0].sin() - 0.3 * y.v[1],
+            ];
+            MotionState {
+                q: y.v,
+                v: if nan_at == Some(calls) {
+                    [f64::NAN, a[1]]
+                } else {
+                    a
+                },
+            }
+        }
+    }
+
+    /// The trials of pair `T`'s own step and of the generic loop from (t, y) with step h.
+    fn both<T: Tableau>(
+        t: f64,
+        h: f64,
+        y: &MotionState<2>,
+        nan_at: Option<usize>,
+    ) -> [Trial<2>; 2] {
+        let settings = AdaptiveSettings::default();
+        let scale = ErrorScale {
+            settings: &settings,
+            weights: [(1.0, 1.0), (1.0, 1.0)],
+        };
+        let k1 = system(None)(t, y);
+        let start = StepStart {
+            t,
+            h,
+            t_new: t + h,
+            y,
+            k1: &k1,
+            scale: &scale,
+        };
+        [
+            T::attempt(&mut system(nan_at), &start),
+            GenericLoop::<T>::attempt(&mut system(nan_at), &start),
+        ]
+    }
+
+    fn bits(trial: &Trial<2>) -> Vec<u64> {
+        let values = [trial.y.q, trial.y.v, trial.f.q, trial.f.v];
+        let mut bits: Vec<u64> = values.iter().flatten().map(|x| x.to_bits()).collect();
+        bits.push(trial.error.to_bits());
+        bits
+    }
+
+    /// `T`'s written-out step (its zero weights left out) equals the generic loop's bit for
+    /// bit, and a NaN at any stage blows both up.
+    fn matches_the_generic_loop<T: Tableau>() {
+        let mut checked = 0;
+        for (i, h) in [1e-4, 3e-3, 0.05, 0.4].into_iter().enumerate() {
+            for j in 0..25 {
+                let phase = f64::from(j) * 0.7 + i as f64;
+                let y = MotionState {
+                    q: [0.1 + 0.05 * phase.sin(), phase.cos()],
+                    v: [2.0 * (1.3 * phase).cos(), -0.5 * phase],
+                };
+                let [written_out, generic] = both::<T>(0.2 * phase, h, &y, None);
+                assert!(is_finite(&written_out.y) && written_out.error.is_finite());
+                assert_eq!(bits(&written_out), bits(&generic), "h {h}, state {y:?}");
+                checked += 1;
+            }
+        }
+        assert_eq!(checked, 100);
+        let y = MotionState {
+            q: [0.12, 0.3],
+            v: [1.0, -0.2],
+        };
+        // Calls 1..s-1 are stages 2..=s, call s the new point.
+        for call in 1..=T::B.len() {
+            for trial in both::<T>(0.0, 0.01, &y, Some(call)) {
+                let blown_up =
+                    !(trial.error.is_finite() && is_finite(&trial.y) && is_finite(&trial.f));
+                assert!(blown_up, "NaN at call {call} went unnoticed");
+            }
+        }
+    }
+
+    #[test]
+    fn written_out_steps_match_the_generic_loop_bit_for_bit() {
+        matches_the_generic_loop::<Dopri5>();
+        matches_the_generic_loop::<Dop853>();
+    }
 
     fn run(rtol: f64, osc: &LinearOscillator, t_end: f64, outputs: u32) -> (f64, SolverStats) {
         let mut dp = DormandPrince::<1>::new(AdaptiveSettings {

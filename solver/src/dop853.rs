@@ -160,6 +160,10 @@ const E3: [f64; 12] = {
     e
 };
 
+/// The error weights' nonzero terms (index, weight).
+const ERROR5: [(usize, f64); nonzero_count(&E5)] = nonzero_terms(&E5);
+const ERROR3: [(usize, f64); nonzero_count(&E3)] = nonzero_terms(&E3);
+
 impl Tableau for Dop853 {
     // DOP853's defaults: I control (β = 0), factors in [1/3, 6].
     const CONTROL: Control = Control::new(8, 0.0, 0.333, 6.0);
@@ -184,7 +188,9 @@ impl Tableau for Dop853 {
                 STAGE2, STAGE3, STAGE4, STAGE5, STAGE6, STAGE7, STAGE8, STAGE9, STAGE10, STAGE11,
                 STAGE12,
             ],
-            B
+            B,
+            ERROR5,
+            Some(&ERROR3[..])
         )
     }
 }
@@ -192,119 +198,13 @@ impl Tableau for Dop853 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::adaptive::{is_finite, AdaptiveSettings, ErrorScale};
-
-    /// Dop853's coefficients through the generic stage loop of [`Tableau::attempt`].
-    #[derive(Clone, Copy, Debug, Default, PartialEq)]
-    struct GenericLoop;
-
-    impl Tableau for GenericLoop {
-        const CONTROL: Control = Dop853::CONTROL;
-        const C: &'static [f64] = Dop853::C;
-        const A: &'static [&'static [f64]] = Dop853::A;
-        const B: &'static [f64] = Dop853::B;
-        const E: &'static [f64] = Dop853::E;
-        const E_LOW: Option<&'static [f64]> = Dop853::E_LOW;
-    }
-
-    /// A two-DOF system with a one-sided Hertz contact (a kink in q̈), or NaN in q̈ at the
-    /// `nan_at`-th call. It turns a NaN state into a finite derivative (`f64::max` and `min`
-    /// drop a NaN), so a NaN stage is caught only where a weight, zero or not, passes it on.
-    fn system(nan_at: Option<usize>) -> impl FnMut(f64, &MotionState<2>) -> Derivative<2> {
-        let mut calls = 0;
-        #[allow(clippy::manual_clamp)] // clamp keeps a NaN
-        let absorb = |x: f64| x.max(-1e6).min(1e6);
-        move |t, y: &MotionState<2>| {
-            calls += 1;
-            let y = MotionState {
-                q: y.q.map(absorb),
-                v: y.v.map(absorb),
-            };
-            let deflection = (y.q[0] - 0.1).max(0.0);
-            let a = [
-                -1e3 * deflection * deflection.sqrt() - y.q[1] * t.cos(),
-                -4.0 * y.q[1] + y.q[0].sin() - 0.3 * y.v[1],
-            ];
-            MotionState {
-                q: y.v,
-                v: if nan_at == Some(calls) {
-                    [f64::NAN, a[1]]
-                } else {
-                    a
-                },
-            }
-        }
-    }
-
-    /// The trials of both versions from (t, y) with step h.
-    fn both(t: f64, h: f64, y: &MotionState<2>, nan_at: Option<usize>) -> [Trial<2>; 2] {
-        let settings = AdaptiveSettings::default();
-        let scale = ErrorScale {
-            settings: &settings,
-            weights: [(1.0, 1.0), (1.0, 1.0)],
-        };
-        let k1 = system(None)(t, y);
-        let start = StepStart {
-            t,
-            h,
-            t_new: t + h,
-            y,
-            k1: &k1,
-            scale: &scale,
-        };
-        [
-            Dop853::attempt(&mut system(nan_at), &start),
-            GenericLoop::attempt(&mut system(nan_at), &start),
-        ]
-    }
-
-    fn bits(trial: &Trial<2>) -> Vec<u64> {
-        let values = [trial.y.q, trial.y.v, trial.f.q, trial.f.v];
-        let mut bits: Vec<u64> = values.iter().flatten().map(|x| x.to_bits()).collect();
-        bits.push(trial.error.to_bits());
-        bits
-    }
-
-    #[test]
-    fn written_out_stages_match_the_generic_loop_bit_for_bit() {
-        let mut checked = 0;
-        for (i, h) in [1e-4, 3e-3, 0.05, 0.4].into_iter().enumerate() {
-            for j in 0..25 {
-                let phase = f64::from(j) * 0.7 + i as f64;
-                let y = MotionState {
-                    q: [0.1 + 0.05 * phase.sin(), phase.cos()],
-                    v: [2.0 * (1.3 * phase).cos(), -0.5 * phase],
-                };
-                let [written_out, generic] = both(0.2 * phase, h, &y, None);
-                assert!(is_finite(&written_out.y) && written_out.error.is_finite());
-                assert_eq!(bits(&written_out), bits(&generic), "h {h}, state {y:?}");
-                checked += 1;
-            }
-        }
-        assert_eq!(checked, 100);
-    }
-
-    #[test]
-    fn a_non_finite_stage_blows_the_trial_up_as_in_the_generic_loop() {
-        let y = MotionState {
-            q: [0.12, 0.3],
-            v: [1.0, -0.2],
-        };
-        // Calls 1..=11 are stages 2..=12 (stages 2 to 5 have zero weights in later rows), 12 is
-        // the new point.
-        for call in 1..=12 {
-            for trial in both(0.0, 0.01, &y, Some(call)) {
-                let blown_up =
-                    !(trial.error.is_finite() && is_finite(&trial.y) && is_finite(&trial.f));
-                assert!(blown_up, "NaN at call {call} went unnoticed");
-            }
-        }
-    }
 
     #[test]
     fn nonzero_terms_keep_the_order_and_leave_out_only_zeros() {
         assert_eq!(STAGE6, [(0, A6[0]), (3, A6[3]), (4, A6[4])]);
-        for (row, terms) in A.iter().zip([
+        assert_eq!(ERROR3.len(), 8);
+        let rows = A.iter().copied().chain([&E5[..], &E3]);
+        for (row, terms) in rows.zip([
             &STAGE2[..],
             &STAGE3,
             &STAGE4,
@@ -316,6 +216,8 @@ mod tests {
             &STAGE10,
             &STAGE11,
             &STAGE12,
+            &ERROR5,
+            &ERROR3,
         ]) {
             let zeros = row.iter().filter(|&&a| a == 0.0).count();
             assert_eq!(terms.len() + zeros, row.len());

@@ -55,6 +55,9 @@ const E: [f64; 7] = [
     -1.0 / 40.0,
 ];
 
+/// The error weights' nonzero terms (index, weight).
+const ERROR: [(usize, f64); nonzero_count(&E)] = nonzero_terms(&E);
+
 impl Tableau for Dopri5 {
     // I control (exponent 1/5, β = 0), factors in [0.2, 10]. DOPRI5's PI controller (β = 0.04)
     // took 5 % more evaluations on the bearing at 15,500 rpm with W = 2 mm, where this pair
@@ -72,6 +75,14 @@ impl Tableau for Dopri5 {
         f: &mut impl FnMut(f64, &MotionState<N>) -> Derivative<N>,
         start: &StepStart<N>,
     ) -> Trial<N> {
-        attempt_written_out!(Self, f, start, [STAGE2, STAGE3, STAGE4, STAGE5, STAGE6], B)
+        attempt_written_out!(
+            Self,
+            f,
+            start,
+            [STAGE2, STAGE3, STAGE4, STAGE5, STAGE6],
+            B,
+            ERROR,
+            None
+        )
     }
 }
