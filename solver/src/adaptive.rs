@@ -182,32 +182,57 @@ pub(super) fn error_norm<T: Tableau, const N: usize>(
 /// Weights over the stages: one per stage (`[f64]`), or the (index, weight) terms of the nonzero
 /// ones (`[(usize, f64)]`, from [`nonzero_terms`]).
 pub(super) trait StageWeights {
-    /// (Σ_j w_j k_j.q\[i\], Σ_j w_j k_j.v\[i\]), the terms in stage order from +0.
-    fn sums<const N: usize>(&self, k: &[Derivative<N>], i: usize) -> (f64, f64);
+    /// Σ_j w_j k_j, component by component (see [`weighted_sums`]).
+    fn sums<const N: usize>(&self, k: &[Derivative<N>]) -> Derivative<N>;
 }
 
 impl StageWeights for [f64] {
     #[inline(always)]
-    fn sums<const N: usize>(&self, k: &[Derivative<N>], i: usize) -> (f64, f64) {
-        let (mut q, mut v) = (0.0, 0.0);
-        for (wj, kj) in self.iter().zip(k) {
-            q += wj * kj.q[i];
-            v += wj * kj.v[i];
-        }
-        (q, v)
+    fn sums<const N: usize>(&self, k: &[Derivative<N>]) -> Derivative<N> {
+        weighted_sums(self.iter().copied().zip(k))
     }
 }
 
 impl StageWeights for [(usize, f64)] {
     #[inline(always)]
-    fn sums<const N: usize>(&self, k: &[Derivative<N>], i: usize) -> (f64, f64) {
-        let (mut q, mut v) = (0.0, 0.0);
-        for &(j, wj) in self {
-            q += wj * k[j].q[i];
-            v += wj * k[j].v[i];
-        }
-        (q, v)
+    fn sums<const N: usize>(&self, k: &[Derivative<N>]) -> Derivative<N> {
+        weighted_sums(self.iter().map(|&(j, w)| (w, &k[j])))
     }
+}
+
+/// Σ_j w_j k_j over the (w_j, k_j) of `terms`, each component's sum in their order from +0, as
+/// a scalar loop per component would give it bit for bit, but two components to a vector
+/// register (`wide::f64x2`: a lane's multiply and add are the scalar ones). LLVM kept about half
+/// of these sums scalar: one pass of vectors cut 1.7 % of case 1's instructions.
+#[inline(always)]
+fn weighted_sums<'k, const N: usize>(
+    terms: impl Iterator<Item = (f64, &'k Derivative<N>)> + Clone,
+) -> Derivative<N> {
+    use wide::f64x2;
+    let mut out = MotionState {
+        q: [0.0; N],
+        v: [0.0; N],
+    };
+    let pair = |x: &[f64; N], i: usize| f64x2::new([x[i], x[i + 1]]);
+    let mut i = 0;
+    while i + 1 < N {
+        let (mut q, mut v) = (f64x2::ZERO, f64x2::ZERO);
+        for (w, kj) in terms.clone() {
+            let w = f64x2::splat(w);
+            q += w * pair(&kj.q, i);
+            v += w * pair(&kj.v, i);
+        }
+        out.q[i..i + 2].copy_from_slice(&q.to_array());
+        out.v[i..i + 2].copy_from_slice(&v.to_array());
+        i += 2;
+    }
+    if i < N {
+        for (w, kj) in terms {
+            out.q[i] += w * kj.q[i];
+            out.v[i] += w * kj.v[i];
+        }
+    }
+    out
 }
 
 /// [`error_norm`] with the error weights `e` and `e_low` given as [`StageWeights`]. Terms of
@@ -223,14 +248,16 @@ pub(super) fn error_norm_over<W: StageWeights + ?Sized, const N: usize>(
     e_low: Option<&W>,
 ) -> f64 {
     let h = start.h;
+    let estimate = e.sums(k);
+    let low = e_low.map(|low| low.sums(k));
     let (mut sum, mut sum_low) = (0.0, 0.0);
     for i in 0..N {
         let (sq, sv) = start.scale.scale(i, start.y, y_new);
-        let (eq, ev) = e.sums(k, i);
-        match e_low {
+        let (eq, ev) = (estimate.q[i], estimate.v[i]);
+        match low {
             None => sum += (h * eq / sq).powi(2) + (h * ev / sv).powi(2),
             Some(low) => {
-                let (lq, lv) = low.sums(k, i);
+                let (lq, lv) = (low.q[i], low.v[i]);
                 sum += (eq / sq).powi(2) + (ev / sv).powi(2);
                 sum_low += (lq / sq).powi(2) + (lv / sv).powi(2);
             }
@@ -258,17 +285,7 @@ pub(super) fn stage_state<const N: usize>(
     a: &[f64],
     k: &[Derivative<N>],
 ) -> MotionState<N> {
-    let mut out = *y;
-    for i in 0..N {
-        let (mut dq, mut dv) = (0.0, 0.0);
-        for (aj, kj) in a.iter().zip(k) {
-            dq += aj * kj.q[i];
-            dv += aj * kj.v[i];
-        }
-        out.q[i] += h * dq;
-        out.v[i] += h * dv;
-    }
-    out
+    advanced(y, h, &a.sums(k))
 }
 
 /// [`stage_state`] for a stage, not the solution, over the terms of nonzero weight only
@@ -284,15 +301,16 @@ pub(super) fn stage_state_over<const N: usize>(
     terms: &[(usize, f64)],
     k: &[Derivative<N>],
 ) -> MotionState<N> {
+    advanced(y, h, &terms.sums(k))
+}
+
+/// y + h d.
+#[inline(always)]
+fn advanced<const N: usize>(y: &MotionState<N>, h: f64, d: &Derivative<N>) -> MotionState<N> {
     let mut out = *y;
     for i in 0..N {
-        let (mut dq, mut dv) = (0.0, 0.0);
-        for &(j, aj) in terms {
-            dq += aj * k[j].q[i];
-            dv += aj * k[j].v[i];
-        }
-        out.q[i] += h * dq;
-        out.v[i] += h * dv;
+        out.q[i] += h * d.q[i];
+        out.v[i] += h * d.v[i];
     }
     out
 }
@@ -650,6 +668,39 @@ mod tests {
                 assert!(blown_up, "NaN at call {call} went unnoticed");
             }
         }
+    }
+
+    /// The vector sums against one component at a time, for `N` components.
+    fn vector_sums_match_scalar_ones<const N: usize>() {
+        let value =
+            |j: usize, i: usize| ((j * 7 + i * 3) as f64 * 0.37).sin() * 10f64.powi(i as i32 - 2);
+        let k: Vec<Derivative<N>> = (0..9)
+            .map(|j| MotionState {
+                q: std::array::from_fn(|i| value(j, i)),
+                v: std::array::from_fn(|i| -value(j + 3, i)),
+            })
+            .collect();
+        let weights: Vec<f64> = (0..9).map(|j| 1.0 / (j as f64 + 0.7) - 0.5).collect();
+        let sums = weights[..].sums(&k);
+        for i in 0..N {
+            let (mut q, mut v) = (0.0_f64, 0.0_f64);
+            for (w, kj) in weights.iter().zip(&k) {
+                q += w * kj.q[i];
+                v += w * kj.v[i];
+            }
+            assert_eq!(
+                (sums.q[i].to_bits(), sums.v[i].to_bits()),
+                (q.to_bits(), v.to_bits())
+            );
+        }
+    }
+
+    #[test]
+    fn vector_sums_are_the_scalar_sums_bit_for_bit() {
+        vector_sums_match_scalar_ones::<1>();
+        vector_sums_match_scalar_ones::<2>();
+        vector_sums_match_scalar_ones::<3>();
+        vector_sums_match_scalar_ones::<4>();
     }
 
     #[test]
