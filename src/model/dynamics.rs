@@ -92,95 +92,93 @@ fn from_cage_frame(o: &Orientation, along: f64, across: f64) -> [f64; 2] {
 
 /// Balls slipping as a segment says, two at a time: each pair's directions relative to ball 1's
 /// nominal position and H, each lane as `SlipSegment::direction` and `slipped_excitation` give
-/// it for its ball, to the bit. A pair whose turns need more than the two-term series, or that
-/// may reach the defect, or any pair of a ball defect, is done ball by ball with those two.
+/// it for its ball, to the bit. A pair whose turns need more than the two-term series is done
+/// ball by ball with those two; a pair that may reach the defect takes its H from
+/// `slipped_excitation`, the others none (H = 0: `slipped_excitation` would return 0).
 struct SlippedPairs<'a> {
     model: &'a BearingModel,
     o: &'a Orientation,
     segment: &'a SlipSegment,
     tau: f64,
-    /// The defect is on a race (else on ball 1).
-    race: bool,
     /// Every ball turns by the two-term series (`SlipSegment::all_turns_tiny`).
     all_tiny: bool,
-    /// Δ_1 in both lanes \[rad\].
-    phase: f64x2,
-    /// `slipped_excitation`'s test for a ball too far to reach the defect: its nominal phase
-    /// strictly between these \[rad\].
-    reach: (f64x2, f64x2),
+    /// Bit i: ball i (from 0) may reach the defect (`BearingModel::balls_near_defect`).
+    near: u64,
 }
 
 impl<'a> SlippedPairs<'a> {
+    /// The pairs at τ after the segment start with the balls `near` the defect (a superset of
+    /// [`BearingModel::balls_near_defect`] at `o`).
+    #[inline(always)]
     fn new(
         model: &'a BearingModel,
         o: &'a Orientation,
         segment: &'a SlipSegment,
         tau: f64,
+        near: u64,
     ) -> Self {
-        let reach = segment.max_deviation + 1e-9;
         Self {
             model,
             o,
             segment,
             tau,
-            race: !matches!(model.params.defect_location, DefectLocation::Ball),
             all_tiny: segment.all_turns_tiny(tau),
-            phase: f64x2::splat(o.defect_delta),
-            reach: (
-                f64x2::splat(model.defect.angle + reach),
-                f64x2::splat(TAU - reach),
-            ),
+            near,
         }
     }
 
     /// Pairs of balls, the last one padded past Z.
+    #[inline(always)]
     fn pairs(&self) -> usize {
         (self.model.params.ball_count as usize)
             .div_ceil(2)
             .min(MAX_BALLS / 2)
     }
 
-    /// (cos, sin, H) of balls 2j and 2j + 1; (0, 0, 0) past Z.
+    /// (cos, sin) of balls 2j and 2j + 1 and their H, `None` for H = 0 in both; (0, 0, 0)
+    /// past Z.
     #[inline(always)]
-    fn pair(&self, j: usize) -> (f64x2, f64x2, f64x2) {
-        let m = self.model;
-        let h = if m.defect.is_healthy() {
-            Some(f64x2::ZERO)
-        } else if self.race {
-            let nominal = self.phase - m.pair_phase_offset[j];
-            let nominal = nominal
-                .simd_lt(f64x2::ZERO)
-                .select(nominal + f64x2::splat(TAU), nominal);
-            let near = nominal.simd_le(self.reach.0) | nominal.simd_ge(self.reach.1);
-            (!near.any()).then_some(f64x2::ZERO)
-        } else {
-            None
-        };
+    fn pair(&self, j: usize) -> (f64x2, f64x2, Option<f64x2>) {
+        let near = (self.near >> (2 * j)) & 3 != 0;
         let direction = if self.all_tiny {
             Some(self.segment.pair_turned(j, self.tau))
         } else {
             self.segment.pair_direction(j, self.tau)
         };
-        if let (Some((oc, os)), Some(h)) = (direction, h) {
-            return (oc, os, h);
+        match direction {
+            Some((oc, os)) if !near => (oc, os, None),
+            Some((oc, os)) => (oc, os, Some(self.pair_excitation(j))),
+            None => self.pair_ball_by_ball(j),
         }
-        let ball = |i: usize| {
-            if i >= m.params.ball_count as usize {
-                return (0.0, 0.0, 0.0);
-            }
-            let (oc, os) = self.segment.direction(i, self.tau);
-            let h = if m.defect.is_healthy() {
+    }
+
+    /// H of balls 2j and 2j + 1 (0 past Z): seldom needed, kept out of the sum's loop.
+    #[inline(never)]
+    fn pair_excitation(&self, j: usize) -> f64x2 {
+        let m = self.model;
+        f64x2::new([2 * j, 2 * j + 1].map(|i| {
+            if i >= m.params.ball_count as usize || m.defect.is_healthy() {
                 0.0
             } else {
                 m.slipped_excitation(self.o, self.segment, i, self.tau)
-            };
-            (oc, os, h)
+            }
+        }))
+    }
+
+    /// [`Self::pair`] for turns past the two-term series, ball by ball.
+    #[inline(never)]
+    fn pair_ball_by_ball(&self, j: usize) -> (f64x2, f64x2, Option<f64x2>) {
+        let direction = |i: usize| {
+            if i >= self.model.params.ball_count as usize {
+                return (0.0, 0.0);
+            }
+            self.segment.direction(i, self.tau)
         };
-        let (a, b) = (ball(2 * j), ball(2 * j + 1));
+        let (a, b) = (direction(2 * j), direction(2 * j + 1));
         (
             f64x2::new([a.0, b.0]),
             f64x2::new([a.1, b.1]),
-            f64x2::new([a.2, b.2]),
+            Some(self.pair_excitation(j)),
         )
     }
 }
@@ -363,6 +361,60 @@ impl BearingModel {
         }
     }
 
+    /// The balls (bit i = ball i, from 0) that may be within `reach` \[rad\] of the defect when
+    /// at their cage positions: every ball for which `slipped_excitation`'s own test, with
+    /// `reach` its segment's largest deviation, does not return 0 at once (a superset: a ball
+    /// included needlessly only takes the longer way to the same H = 0). A race defect's
+    /// candidates are a run of the ball lattice around Δ_1; a ball defect's is ball 1.
+    #[inline(always)]
+    pub(super) fn balls_near_defect(&self, o: &Orientation, reach: f64) -> u64 {
+        let z = self.params.ball_count;
+        let all = u64::MAX >> (64 - z);
+        if self.defect.is_healthy() {
+            return 0;
+        }
+        let mirrored = match self.params.defect_location {
+            DefectLocation::InnerRace => false,
+            DefectLocation::OuterRace => true,
+            DefectLocation::Ball => return 1,
+        };
+        // `slipped_excitation` tests its 1e-9 beyond the deviation; as much again covers the
+        // rounding of Δ_i and of these bounds (about 1e-15 rad).
+        let reach = reach + 2e-9;
+        // Ball m of the (unmirrored) lattice has Δ_1 − m·pitch in [−reach, φ + reach] (mod 2π)
+        // when m is in [top − width, top] (mod Z).
+        let top = (o.defect_delta + reach) * self.balls_per_radian;
+        let width = (self.defect.angle + 2.0 * reach) * self.balls_per_radian;
+        let zf = f64::from(z);
+        // A run of Z − 1 or more, Δ_1 out of its range (or NaN): every ball.
+        if !(width < zf - 1.0 && (0.0..2.0 * zf).contains(&top)) {
+            return all;
+        }
+        // The lattice points ⌊top⌋, ⌊top⌋ − 1, ... down to top − width (`floor` would be a
+        // library call without SSE4.1; top >= 0 truncates to it).
+        let last = top as u32;
+        let below_last = width - (top - f64::from(last));
+        if below_last < 0.0 {
+            return 0;
+        }
+        let count = below_last as u32 + 1;
+        let (z, last) = (z as i32, last as i32);
+        let first = last + 1 - count as i32;
+        // A run of `count` < Z balls from `start`, wrapped at Z; the mirrored lattice has ball
+        // i = (Z − m) mod Z, so it runs from Z − last. Both starts are in (−Z, 2Z).
+        let count = last - first + 1;
+        let start = if mirrored { z - last } else { first };
+        let start = if start < 0 {
+            start + z
+        } else if start >= z {
+            start - z
+        } else {
+            start
+        };
+        let run = ((1u128 << count) - 1) << start;
+        (run | (run >> z)) as u64 & all
+    }
+
     /// H_i of ball i slipping as `segment` says, τ after its start. Balls further from the
     /// defect than the segment's largest deviation are skipped without the wrap.
     #[inline(always)]
@@ -487,23 +539,68 @@ impl BearingModel {
         x: f64,
         y: f64,
     ) -> [f64; 2] {
+        let near = self.balls_near_defect(o, segment.max_deviation);
         let (along, across) = to_cage_frame(o, x, y);
+        let balls = SlippedPairs::new(self, o, segment, tau, near);
+        let reach = segment.max_angle_from_cage(tau);
+        let [f_along, f_across] = if balls.all_tiny && balls.near == 0 {
+            // The usual case, without a test per pair: every turn by the two-term series and
+            // no ball near the defect.
+            self.sum_slipped_pairs(along, across, reach, balls.pairs(), |j| {
+                let (oc, os) = segment.pair_turned(j, tau);
+                (oc, os, None)
+            })
+        } else {
+            self.sum_slipped_pairs(along, across, reach, balls.pairs(), |j| balls.pair(j))
+        };
+        from_cage_frame(o, f_along, f_across)
+    }
+
+    /// The cage-frame contact force of `pairs` pairs of balls with the ring at (along, across)
+    /// in the cage frame \[m\], each ball within `reach` \[rad\] of its cage position: two
+    /// balls at a time as in `contact_force`, summed ball by ball in ball order, each pair's
+    /// directions and H from `pair` (see [`SlippedPairs::pair`]). An H of 0 is not subtracted
+    /// (x − 0 is x, −0 included).
+    ///
+    /// A pair that cannot touch (both balls out of contact wherever they are within `reach`)
+    /// is skipped: its loads would be +0, and adding ±0 changes no sum, which starts at +0 and
+    /// is never −0 (x + (−x) is +0). Turning a unit vector by at most `reach` changes its dot
+    /// product with (along, across) by at most (|along| + |across|)·reach; the margin covers
+    /// the rounding of the directions and an H rounded below 0 (sin of π rounded up).
+    #[inline(always)]
+    fn sum_slipped_pairs(
+        &self,
+        along: f64,
+        across: f64,
+        reach: f64,
+        pairs: usize,
+        pair: impl Fn(usize) -> (f64x2, f64x2, Option<f64x2>),
+    ) -> [f64; 2] {
         let (along2, across2) = (f64x2::splat(along), f64x2::splat(across));
         let clearance = f64x2::splat(self.params.radial_clearance);
         let k = f64x2::splat(self.stiffness);
-        let balls = SlippedPairs::new(self, o, segment, tau);
+        let size = along.abs() + across.abs();
+        let margin = 1e-12 * (size + self.params.radial_clearance + self.defect.max_depth);
+        let apart = f64x2::splat(self.params.radial_clearance - size * reach - margin);
         let mut sum = f64x2::ZERO;
-        // Two balls at a time as in `contact_force`, summed ball by ball in ball order.
-        for j in 0..balls.pairs() {
-            let (oc, os, h) = balls.pair(j);
-            let overlap = (along2 * oc + across2 * os - clearance - h).fast_max(f64x2::ZERO);
-            let q = (k * overlap * overlap.sqrt()).to_array();
-            let (oc, os) = (oc.to_array(), os.to_array());
-            sum += f64x2::splat(q[0]) * f64x2::new([oc[0], os[0]]);
-            sum += f64x2::splat(q[1]) * f64x2::new([oc[1], os[1]]);
+        for j in 0..pairs {
+            let nominal = along2 * self.pair_cos[j] + across2 * self.pair_sin[j];
+            if nominal.simd_lt(apart).all() {
+                continue;
+            }
+            let (oc, os, h) = pair(j);
+            let mut overlap = along2 * oc + across2 * os - clearance;
+            if let Some(h) = h {
+                overlap -= h;
+            }
+            let contact = overlap.fast_max(f64x2::ZERO);
+            let q = k * contact * contact.sqrt();
+            // Ball 2j's (along, across) terms, then ball 2j + 1's: the products of `q` in each.
+            let (along_terms, across_terms) = ((q * oc).to_array(), (q * os).to_array());
+            sum += f64x2::new([along_terms[0], across_terms[0]]);
+            sum += f64x2::new([along_terms[1], across_terms[1]]);
         }
-        let [f_along, f_across] = sum.to_array();
-        from_cage_frame(o, f_along, f_across)
+        sum.to_array()
     }
 
     /// The contact force with or without slip.
@@ -608,6 +705,53 @@ mod tests {
         assert!(
             checked == 19_200 && in_defect > 500,
             "{checked} {in_defect}"
+        );
+    }
+
+    #[test]
+    fn balls_near_the_defect_include_every_ball_the_exact_test_keeps() {
+        let (mut kept, mut marked) = (0, 0);
+        for (z, width) in [
+            (9, 0.1778e-3),
+            (9, 2e-3),
+            (3, 5e-3),
+            (64, 7.9e-3),
+            (16, 0.3e-3),
+        ] {
+            for location in [DefectLocation::InnerRace, DefectLocation::OuterRace] {
+                let p = BearingParams {
+                    ball_count: z,
+                    defect_location: location,
+                    ..Default::default()
+                };
+                let m = BearingModel::new(p, width).unwrap();
+                let pitch = TAU / f64::from(z);
+                for k in 0..5000 {
+                    let shaft = 0.00731 * k as f64;
+                    let o = m.orientation(shaft, 0.4 * shaft);
+                    // Deviations from none to past half a pitch.
+                    let deviation = [0.0, 1e-4, 0.02, 0.3, 0.6 * pitch][k % 5];
+                    let near = m.balls_near_defect(&o, deviation);
+                    let reach = deviation + 1e-9;
+                    for i in 0..z as usize {
+                        let nominal = m.nominal_race_delta(&o, i);
+                        let exact = nominal <= m.defect.angle + reach || nominal >= TAU - reach;
+                        kept += usize::from(exact);
+                        marked += (near >> i & 1) as usize;
+                        assert!(
+                            !exact || near >> i & 1 == 1,
+                            "Z {z}, {location:?}, k {k}: ball {i} missing from {near:b}"
+                        );
+                    }
+                    // A run no longer than the lattice points the interval can hold.
+                    let most = ((m.defect.angle + 2.0 * reach) / pitch).floor() as u32 + 1;
+                    assert!(near.count_ones() <= most.min(z), "{near:b}, at most {most}");
+                }
+            }
+        }
+        assert!(
+            kept > 10_000 && marked < 2 * kept,
+            "{kept} kept, {marked} marked"
         );
     }
 

@@ -16,7 +16,7 @@ use std::f64::consts::{PI, TAU};
 use wide::f64x2;
 
 use super::params::BALL_COUNT_RANGE;
-use super::step_system::small_angle_sin_cos;
+use super::step_system::{small_angle_sin_cos, small_angles_sin_cos};
 use super::BearingParams;
 
 const MAX_BALLS: usize = BALL_COUNT_RANGE.1 as usize;
@@ -225,30 +225,71 @@ impl SlipSegment {
         };
         self.ball_count = z;
         self.max_deviation = knots.max_deviation;
-        self.max_rate = 0.0;
         let spacing = TAU / f64::from(params.ball_count);
-        for i in 0..z {
-            let (a, b) = (knots.at_start[i], knots.at_end[i]);
-            let deviation = a + (b - a) * fraction;
-            self.deviation[i] = deviation;
-            self.rate[i] = (b - a) / KNOT_SPACING * cage_speed;
-            let rate = self.rate[i].abs();
-            // A NaN rate stays the maximum: the turn test then fails and each pair tests its own.
-            if rate > self.max_rate || rate.is_nan() {
-                self.max_rate = rate;
-            }
-            // The nominal direction turned by the deviation: a series for the usual small ones.
-            let (c, s) = if deviation.abs() <= 0.25 {
+        // Ball i's direction: the nominal one turned by its deviation, by series for the usual
+        // small ones; (0, 0) past Z.
+        let direction = |i: usize, deviation: f64| {
+            if i >= z {
+                (0.0, 0.0)
+            } else if deviation.abs() <= 0.25 {
                 let (sd, cd) = small_angle_sin_cos(deviation);
                 let (c0, s0) = (knots.offset_cos[i], knots.offset_sin[i]);
                 (c0 * cd - s0 * sd, s0 * cd + c0 * sd)
             } else {
                 let (s, c) = (spacing * i as f64 + deviation).sin_cos();
                 (c, s)
+            }
+        };
+        // Two balls at a time, each lane with one ball's operations (the same bits); the
+        // padding past Z keeps no deviation, rate or direction.
+        let lanes =
+            |values: &[f64; MAX_BALLS], j: usize| f64x2::new([values[2 * j], values[2 * j + 1]]);
+        let (mut largest, mut any_nan) = (f64x2::ZERO, false);
+        for j in 0..z.div_ceil(2) {
+            let (a, b) = (lanes(&knots.at_start, j), lanes(&knots.at_end, j));
+            let padded = 2 * j + 1 >= z;
+            let keep = |v: f64x2| {
+                if padded {
+                    f64x2::new([v.to_array()[0], 0.0])
+                } else {
+                    v
+                }
             };
-            self.cos[i] = c;
-            self.sin[i] = s;
+            let deviation = keep(a + (b - a) * f64x2::splat(fraction)).to_array();
+            let rate = keep((b - a) / f64x2::splat(KNOT_SPACING) * f64x2::splat(cage_speed));
+            let magnitude = rate.abs();
+            // The largest |rate|, NaN if any is (the turn test then fails).
+            largest = magnitude.simd_gt(largest).select(magnitude, largest);
+            any_nan |= magnitude.simd_ne(magnitude).any();
+            let (c, s) = if f64x2::from(deviation)
+                .abs()
+                .simd_le(f64x2::splat(0.25))
+                .all()
+            {
+                let (sd, cd) = small_angles_sin_cos(f64x2::from(deviation));
+                let (c0, s0) = (lanes(&knots.offset_cos, j), lanes(&knots.offset_sin, j));
+                (
+                    (c0 * cd - s0 * sd).to_array(),
+                    (s0 * cd + c0 * sd).to_array(),
+                )
+            } else {
+                let (first, second) = (
+                    direction(2 * j, deviation[0]),
+                    direction(2 * j + 1, deviation[1]),
+                );
+                ([first.0, second.0], [first.1, second.1])
+            };
+            let rate = rate.to_array();
+            for lane in 0..2 {
+                let i = 2 * j + lane;
+                self.deviation[i] = deviation[lane];
+                self.rate[i] = rate[lane];
+                self.cos[i] = c[lane];
+                self.sin[i] = s[lane];
+            }
         }
+        let [first, second] = largest.to_array();
+        self.max_rate = if any_nan { f64::NAN } else { first.max(second) };
     }
 
     /// Number of balls.
@@ -265,6 +306,11 @@ impl SlipSegment {
     /// ds_i/dt \[rad/s\].
     pub fn rate(&self, ball: usize) -> f64 {
         self.rate[ball]
+    }
+
+    /// The largest |ds_i/dt| \[rad/s\] (NaN if any is).
+    pub fn max_rate(&self) -> f64 {
+        self.max_rate
     }
 
     /// cos, sin of ball i's angle relative to ball 1's nominal position, at τ after the start.
@@ -297,6 +343,14 @@ impl SlipSegment {
     #[inline(always)]
     pub(super) fn all_turns_tiny(&self, tau: f64) -> bool {
         (self.max_rate * tau).abs() <= TINY_TURN
+    }
+
+    /// A bound on every ball's angle from its cage position at τ \[rad\]: the largest
+    /// deviation in the interval plus the largest turn since the start (NaN if a rate is),
+    /// with room for their rounding.
+    #[inline(always)]
+    pub(super) fn max_angle_from_cage(&self, tau: f64) -> f64 {
+        (self.max_deviation + (self.max_rate * tau).abs()) * (1.0 + 1e-9)
     }
 
     /// [`Self::direction`] of balls 2j and 2j + 1 in the two lanes of a vector, when both turn

@@ -46,7 +46,7 @@ pub(super) fn small_angle_sin_cos(phi: f64) -> (f64, f64) {
 /// [`small_angle_sin_cos`] of two angles at once, one per lane (vector instructions): each
 /// lane's operations and rounding are those of one angle alone.
 #[inline(always)]
-fn small_angles_sin_cos(phi: f64x2) -> (f64x2, f64x2) {
+pub(super) fn small_angles_sin_cos(phi: f64x2) -> (f64x2, f64x2) {
     let p2 = phi * phi;
     let mut sin = f64x2::splat(SIN_SERIES[4]);
     for k in (0..4).rev() {
@@ -218,46 +218,74 @@ impl<'a> StepSystem<'a> {
     /// says (the step must stay in its knot interval), into `out`: each ball's phase is linear
     /// in time with its own rate, one lattice per ball that can reach a defect edge in the step.
     pub fn slipped_defect_events(&self, segment: &SlipSegment, t_end: f64, out: &mut MergedEvents) {
-        let m = self.model;
-        let t0 = self.start_time;
-        out.reset(t0, t_end);
-        let angle = m.defect().angle;
-        if angle <= 0.0 {
+        out.reset(self.start_time, t_end);
+        if self.model.defect().angle <= 0.0 {
             return;
         }
+        let mut candidates = self.slipped_event_candidates(segment, t_end);
+        while candidates != 0 {
+            let ball = candidates.trailing_zeros() as usize;
+            candidates &= candidates - 1;
+            if let Some(lattice) = self.slipped_ball_events(segment, t_end, ball) {
+                out.push(lattice);
+            }
+        }
+    }
+
+    /// The balls (bit i = ball i) that may reach a defect edge before t_end: a superset of
+    /// those [`Self::slipped_ball_events`] finds, as `balls_near_defect` finds the balls near
+    /// the defect, with the sweep of the step and the events' margin added to the deviation
+    /// (a ball defect has the one ball).
+    fn slipped_event_candidates(&self, segment: &SlipSegment, t_end: f64) -> u64 {
+        let m = self.model;
+        let balls = match m.params().defect_location {
+            DefectLocation::Ball => 1,
+            _ => m.params().ball_count,
+        };
+        if m.defect().is_healthy() {
+            return u64::MAX >> (64 - balls);
+        }
+        let rate = m.defect_phase_rate(self.inputs.shaft_speed);
+        let sweep = (rate.abs() + segment.max_rate()) * (t_end - self.start_time).abs();
+        let tau0 = self.start_time - segment.start_time;
+        let reach = segment.max_angle_from_cage(tau0) + sweep * (1.0 + 1e-9) + 2e-9 * TAU;
+        m.balls_near_defect(&self.start_orientation, reach)
+    }
+
+    /// The entries and exits of ball `ball` (from 0) in (start_time, t_end), if it can reach a
+    /// defect edge in the step.
+    #[inline(always)]
+    fn slipped_ball_events(
+        &self,
+        segment: &SlipSegment,
+        t_end: f64,
+        ball: usize,
+    ) -> Option<DefectEvents> {
+        let m = self.model;
+        let t0 = self.start_time;
+        let angle = m.defect().angle;
         let tau0 = t0 - segment.start_time;
         let rate = m.defect_phase_rate(self.inputs.shaft_speed);
         let span = t_end - t0;
         let o = &self.start_orientation;
-        let (balls, pitch, sign) = match m.params().defect_location {
-            DefectLocation::InnerRace => (m.params().ball_count as usize, TAU, -1.0),
-            DefectLocation::OuterRace => (m.params().ball_count as usize, TAU, 1.0),
-            DefectLocation::Ball => (1, HALF_TURN, m.spin_ratio()),
+        let (nominal, pitch, sign) = match m.params().defect_location {
+            DefectLocation::InnerRace => (m.nominal_race_delta(o, ball), TAU, -1.0),
+            DefectLocation::OuterRace => (m.nominal_race_delta(o, ball), TAU, 1.0),
+            DefectLocation::Ball => (o.defect_delta, HALF_TURN, m.spin_ratio()),
         };
         let margin = 1e-9 * pitch;
-        for i in 0..balls {
-            let nominal = match m.params().defect_location {
-                DefectLocation::Ball => o.defect_delta,
-                _ => m.nominal_race_delta(o, i),
-            };
-            let phase = m.slipped_delta(nominal, segment.deviation(i, tau0));
-            let ball_rate = rate + sign * segment.rate(i);
-            let sweep = ball_rate * span;
-            let reaches_an_edge = if sweep > 0.0 {
-                (phase < angle + margin && phase + sweep >= angle - margin)
-                    || phase + sweep >= pitch - margin
-            } else if sweep < 0.0 {
-                (phase > angle - margin && phase + sweep <= angle + margin)
-                    || phase + sweep <= margin
-            } else {
-                false
-            };
-            if reaches_an_edge {
-                out.push(DefectEvents::with_pitch(
-                    t0, t_end, phase, ball_rate, pitch, angle,
-                ));
-            }
-        }
+        let phase = m.slipped_delta(nominal, segment.deviation(ball, tau0));
+        let ball_rate = rate + sign * segment.rate(ball);
+        let sweep = ball_rate * span;
+        let reaches_an_edge = if sweep > 0.0 {
+            (phase < angle + margin && phase + sweep >= angle - margin)
+                || phase + sweep >= pitch - margin
+        } else if sweep < 0.0 {
+            (phase > angle - margin && phase + sweep <= angle + margin) || phase + sweep <= margin
+        } else {
+            false
+        };
+        reaches_an_edge.then(|| DefectEvents::with_pitch(t0, t_end, phase, ball_rate, pitch, angle))
     }
 
     /// Contact force \[N\] at time t for the ring displaced by (x, y) \[m\] relative to the
@@ -376,6 +404,64 @@ impl SecondOrderSystem<2> for StepSystem<'_> {
 mod tests {
     use super::*;
     use crate::model::BearingParams;
+    /// `z` balls slipping by `slip` of their spacing, the defect at `location`.
+    fn slipping_bearing(z: u32, location: DefectLocation, slip: f64) -> BearingParams {
+        BearingParams {
+            ball_count: z,
+            defect_location: location,
+            slip,
+            ..BearingParams::default()
+        }
+    }
+
+    #[test]
+    fn slipped_event_candidates_hold_every_ball_that_reaches_an_edge() {
+        let (mut reaching, mut candidates, mut balls) = (0, 0, 0);
+        for location in [DefectLocation::InnerRace, DefectLocation::OuterRace] {
+            for (z, width, slip) in [
+                (9, 0.1778e-3, 0.01),
+                (9, 2e-3, 0.2),
+                (3, 5e-3, 0.5),
+                (64, 1e-3, 0.05),
+            ] {
+                let params = slipping_bearing(z, location, slip);
+                let m = BearingModel::new(params, width).unwrap();
+                let inputs = Inputs {
+                    shaft_speed: 400.0,
+                    defect_width: width,
+                    ..Inputs::default()
+                };
+                let cage_speed = m.cage_speed(inputs.shaft_speed);
+                let segment = SlipSegment::new(&params, 0.0, 0.0, cage_speed);
+                for k in 0..4000 {
+                    // Steps from 1 µs to 1 ms anywhere in the knot interval.
+                    let t0 = segment.end_time * k as f64 / 4000.0;
+                    let span = [1e-6, 8.3e-5, 1e-3][k % 3];
+                    let (shaft, cage) = (inputs.shaft_speed * t0, cage_speed * t0);
+                    let sys =
+                        StepSystem::new(&m, inputs, t0, shaft, cage).with_slip(Some(&segment));
+                    let near = sys.slipped_event_candidates(&segment, t0 + span);
+                    candidates += near.count_ones();
+                    balls += z;
+                    for ball in 0..z as usize {
+                        if sys.slipped_ball_events(&segment, t0 + span, ball).is_some() {
+                            reaching += 1;
+                            assert!(
+                                near >> ball & 1 == 1,
+                                "{location:?} Z {z}, k {k}: ball {ball} not in {near:b}"
+                            );
+                        }
+                    }
+                }
+            }
+        }
+        // Far fewer candidates than balls: the filter spares most of them.
+        assert!(
+            reaching > 1000 && candidates < balls / 4,
+            "{reaching} reaching, {candidates} candidates of {balls}"
+        );
+    }
+
     #[test]
     fn rotated_orientation_matches_direct_trigonometry() {
         let m = BearingModel::new(BearingParams::default(), 1e-3).unwrap();

@@ -130,8 +130,12 @@ impl BearingModel {
         match slip {
             None => self.nominal_contact_state(o, x, y),
             Some((segment, tau)) => {
-                let balls = SlippedPairs::new(self, o, segment, tau);
-                self.sum_ball_pairs(o, x, y, balls.pairs(), |j| balls.pair(j))
+                let near = self.balls_near_defect(o, segment.max_deviation);
+                let balls = SlippedPairs::new(self, o, segment, tau, near);
+                self.sum_ball_pairs(o, x, y, balls.pairs(), |j| {
+                    let (oc, os, h) = balls.pair(j);
+                    (oc, os, h.unwrap_or(f64x2::ZERO))
+                })
             }
         }
     }
