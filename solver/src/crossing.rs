@@ -181,6 +181,17 @@ impl<const N: usize, S: Tableau, R: Tableau> Crossing<N, S, R> {
         self.memory.segment = None;
     }
 
+    /// The state at `t_end` if the last accepted step covers it and the caller's time `t_now`:
+    /// what [`Crossing::advance`] returns then, without a step or a call to the landings.
+    pub fn covered(&self, t_now: f64, t_end: f64) -> Option<MotionState<N>> {
+        match self.memory.segment {
+            Some(seg) if seg.t0 <= t_now && t_now <= seg.t1 && t_end <= seg.t1 => {
+                Some(seg.interpolate(t_end))
+            }
+            _ => None,
+        }
+    }
+
     /// The state at `t_end` (>= the caller's current time `t_now`, where the state is `now`):
     /// steps until the last accepted one covers `t_end`, landing on every point `landings`
     /// gives. Without a valid segment, integration starts from (t_now, now). On error the
@@ -194,13 +205,11 @@ impl<const N: usize, S: Tableau, R: Tableau> Crossing<N, S, R> {
         landings: &mut impl Landings<N>,
         step_budget: &mut u64,
     ) -> Result<MotionState<N>, SolverError> {
+        if let Some(state) = self.covered(t_now, t_end) {
+            return Ok(state);
+        }
         let (mut t, mut y, mut k1) = match self.memory.segment {
-            Some(seg) if seg.t0 <= t_now && t_now <= seg.t1 => {
-                if t_end <= seg.t1 {
-                    return Ok(seg.interpolate(t_end));
-                }
-                (seg.t1, seg.y1, seg.f1)
-            }
+            Some(seg) if seg.t0 <= t_now && t_now <= seg.t1 => (seg.t1, seg.y1, seg.f1),
             _ => {
                 self.memory.segment = None;
                 self.stats.rhs_evaluations += 1;
@@ -460,6 +469,48 @@ mod tests {
         let (without, _) = sampled(400, 8.0, None);
         assert!(error < 1e-5, "{error:e} (without restarts {without:e})");
         assert!(solver.stats.steps > 0);
+    }
+
+    #[test]
+    fn a_covered_point_is_what_advance_returns_without_stepping() {
+        let mut solver = Crossing::<1, Dop853, Dopri5>::new(settings());
+        let y0 = MotionState { q: [1.0], v: [0.0] };
+        let mut budget = u64::MAX;
+        let landings = |t_end: f64| Lattice {
+            period: 0.0123,
+            horizon: t_end + 0.01,
+            handed: Vec::new(),
+        };
+        assert_eq!(solver.covered(0.0, 1e-3), None);
+        let y = solver
+            .advance(
+                &OSCILLATOR,
+                0.0,
+                &y0,
+                1e-3,
+                &mut landings(1e-3),
+                &mut budget,
+            )
+            .unwrap();
+        let segment = solver.memory.segment.unwrap();
+        assert_eq!(solver.covered(0.0, 1e-3), Some(y));
+        let inside = 0.5 * (1e-3 + segment.t1);
+        let before = solver.stats;
+        let stepped = solver
+            .advance(
+                &OSCILLATOR,
+                1e-3,
+                &y,
+                inside,
+                &mut landings(inside),
+                &mut budget,
+            )
+            .unwrap();
+        assert_eq!(solver.stats, before, "no step, no evaluation");
+        assert_eq!(solver.covered(1e-3, inside), Some(stepped));
+        assert_eq!(solver.covered(1e-3, segment.t1 * 1.01), None);
+        solver.restart();
+        assert_eq!(solver.covered(1e-3, inside), None);
     }
 
     #[test]
