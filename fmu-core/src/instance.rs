@@ -7,13 +7,14 @@ use std::fmt;
 
 use crate::categories::{LOG_CALLS, LOG_CATEGORIES, LOG_EVENTS, LOG_STATUS_DISCARD};
 use crate::categories::{LOG_STATUS_ERROR, LOG_STATUS_WARNING};
+use crate::checked::{Access, Checked, Remembered, CAPACITY};
 use crate::fault::{Fault, Status};
 use crate::logging::{LogSink, Logger};
 use crate::machine::{Function, IncompleteStep, Lifecycle};
 use crate::model::{Experiment, FmuModel, ModelFault};
 use crate::panic::guard;
 use crate::time::{communication_tolerance, StepGrid};
-use crate::variable::{lookup, TableRow, ValueReference};
+use crate::variable::{lookup, lookup_index, TableRow, ValueReference};
 
 /// What an FMI version's glue tells the shared instance: its functions (and through them its
 /// state machine), its logger, its variable table and what differs by its standard.
@@ -159,6 +160,9 @@ pub struct Instance<V: Version, M> {
     pub logger: Logger<V::Sink>,
     /// Values, lifecycle state and time.
     pub core: Core<M, State<V>>,
+    /// The value-reference arrays the getters and setters checked last (not part of an FMU
+    /// state: what it holds depends on nothing an FMU state changes).
+    checked: Checked<V>,
 }
 
 impl<V: Version, M: FmuModel> Instance<V, M> {
@@ -169,6 +173,7 @@ impl<V: Version, M: FmuModel> Instance<V, M> {
             identity,
             logger,
             core: Core::new(State::<V>::INSTANTIATED),
+            checked: Checked::default(),
         }
     }
 
@@ -449,21 +454,54 @@ impl<V: Version, M: FmuModel> Instance<V, M> {
 
     /// Checks, without allocating (the getters run every step), every value reference (type,
     /// state, the count of values `n_values`: arrays count all their elements) and recalculates
-    /// the calculated values if any is asked for and they are stale.
+    /// the calculated values if any is asked for and they are stale. An array of scalars that
+    /// passed is remembered ([`crate::checked`]): the same array again in the same state skips
+    /// the checks of its references; the count is checked every time. Returns the remembered
+    /// array, if it is one.
     pub fn prepare_get(
         &mut self,
         table: &'static [V::Row],
         vrs: &[ValueReference],
         kind: <V::Row as TableRow>::Kind,
         n_values: usize,
-    ) -> Result<(), Fault> {
+    ) -> Result<Option<Remembered>, Fault> {
+        let class = (table, kind, Access::Get);
+        let state = self.core.state;
+        let (remembered, calculated) = match self.checked.find(class, state, vrs) {
+            Some(hit) if n_values == vrs.len() => (Some(hit), hit.calculated),
+            _ => self.check_get(class, vrs, n_values)?,
+        };
+        if calculated && self.core.dirty {
+            let experiment = self.core.experiment;
+            self.core.model.calculate_values(&experiment)?;
+            self.core.dirty = false;
+        }
+        Ok(remembered)
+    }
+
+    /// [`Instance::prepare_get`]'s checks of an array not remembered; an array of scalars that
+    /// passes is remembered. Also returns whether any variable is calculated.
+    #[inline(never)]
+    fn check_get(
+        &mut self,
+        class: (&'static [V::Row], <V::Row as TableRow>::Kind, Access),
+        vrs: &[ValueReference],
+        n_values: usize,
+    ) -> Result<(Option<Remembered>, bool), Fault> {
+        let (table, kind, _) = class;
+        let mut rows = [0u16; CAPACITY];
         let mut needed = 0usize;
         let mut calculated = false;
-        for vr in vrs {
-            let v = lookup(table, *vr, kind)?;
+        let mut scalars = true;
+        for (k, vr) in vrs.iter().enumerate() {
+            let (i, v) = lookup_index(table, *vr, kind)?;
             V::check_gettable(v, self.core.state)?;
             needed = needed.saturating_add(self.size_of(v)?);
             calculated |= v.is_calculated();
+            scalars &= v.dimension().is_none();
+            if let (Some(row), Ok(i)) = (rows.get_mut(k), u16::try_from(i)) {
+                *row = i;
+            }
         }
         if needed != n_values {
             return Err(Fault::ValueCount {
@@ -473,12 +511,21 @@ impl<V: Version, M: FmuModel> Instance<V, M> {
                 needed,
             });
         }
-        if calculated && self.core.dirty {
-            let experiment = self.core.experiment;
-            self.core.model.calculate_values(&experiment)?;
-            self.core.dirty = false;
+        if !scalars || vrs.len() > CAPACITY {
+            return Ok((None, calculated));
         }
-        Ok(())
+        let state = self.core.state;
+        let rows = &rows[..vrs.len()];
+        let remembered = self.checked.remember(class, state, (vrs, rows), calculated);
+        Ok((remembered, calculated))
+    }
+
+    /// The rows of an array [`Instance::prepare_get`] or a setter remembered, in its order.
+    pub fn remembered_rows(
+        &self,
+        remembered: Remembered,
+    ) -> impl Iterator<Item = &'static V::Row> + '_ {
+        self.checked.rows(remembered)
     }
 
     /// A getter of scalars: every value read with `read` after [`Instance::prepare_get`]; stops
@@ -498,9 +545,11 @@ impl<V: Version, M: FmuModel> Instance<V, M> {
         Ok(Status::Ok)
     }
 
-    /// A setter of scalars, logged (category logCalls): checks, without allocating (the inputs are set every step), that every
-    /// value reference names a scalar of this kind that may be set now, that there is one value
-    /// per reference and that `check` accepts each value; then `apply` sets them all or none.
+    /// A setter of scalars, logged (category logCalls): checks, without allocating (the inputs
+    /// are set every step), that every value reference names a scalar of this kind that may be
+    /// set now (skipped for the array remembered from the last such call in this state, see
+    /// [`crate::checked`]), that there is one value per reference and that `check` accepts each
+    /// value; then `apply` sets them all or none.
     pub fn set_scalars<T: Copy + std::fmt::Debug>(
         &mut self,
         call: V::Call,
@@ -511,13 +560,57 @@ impl<V: Version, M: FmuModel> Instance<V, M> {
         apply: impl FnOnce(&mut M, &[ValueReference], &[T]) -> Result<(), ModelFault>,
     ) -> Result<Status, Fault> {
         self.log_call(call, || format!("vr={vrs:?}, {}={values:?}", V::VALUES));
-        for vr in vrs {
-            let v = lookup(table, *vr, kind)?;
+        let class = (table, kind, Access::Set);
+        match self.checked.find(class, self.core.state, vrs) {
+            Some(hit) => {
+                Self::check_count(vrs, values)?;
+                for (v, x) in self.checked.rows(hit).zip(values) {
+                    check(v, *x)?;
+                }
+            }
+            None => {
+                self.check_set(class, vrs)?;
+                Self::check_count(vrs, values)?;
+                for (vr, x) in vrs.iter().zip(values) {
+                    check(lookup(table, *vr, kind)?, *x)?;
+                }
+            }
+        }
+        apply(&mut self.core.model, vrs, values)?;
+        self.core.dirty = true;
+        Ok(Status::Ok)
+    }
+
+    /// [`Instance::set_scalars`]'s checks of the references of an array not remembered; an array
+    /// that passes is remembered.
+    #[inline(never)]
+    fn check_set(
+        &mut self,
+        class: (&'static [V::Row], <V::Row as TableRow>::Kind, Access),
+        vrs: &[ValueReference],
+    ) -> Result<(), Fault> {
+        let (table, kind, _) = class;
+        let mut rows = [0u16; CAPACITY];
+        for (k, vr) in vrs.iter().enumerate() {
+            let (i, v) = lookup_index(table, *vr, kind)?;
             V::check_settable(v, self.core.state)?;
             if v.dimension().is_some() {
                 return Err(Fault::Unsupported("setting array variables"));
             }
+            if let (Some(row), Ok(i)) = (rows.get_mut(k), u16::try_from(i)) {
+                *row = i;
+            }
         }
+        if vrs.len() <= CAPACITY {
+            let state = self.core.state;
+            let rows = &rows[..vrs.len()];
+            self.checked.remember(class, state, (vrs, rows), false);
+        }
+        Ok(())
+    }
+
+    /// One value per reference.
+    fn check_count<T>(vrs: &[ValueReference], values: &[T]) -> Result<(), Fault> {
         if values.len() != vrs.len() {
             return Err(Fault::ValueCount {
                 argument: V::N_VALUES,
@@ -526,11 +619,6 @@ impl<V: Version, M: FmuModel> Instance<V, M> {
                 needed: vrs.len(),
             });
         }
-        for (vr, x) in vrs.iter().zip(values) {
-            check(lookup(table, *vr, kind)?, *x)?;
-        }
-        apply(&mut self.core.model, vrs, values)?;
-        self.core.dirty = true;
-        Ok(Status::Ok)
+        Ok(())
     }
 }

@@ -18,6 +18,7 @@
 #![deny(unsafe_code)]
 
 pub mod categories;
+pub mod checked;
 pub mod fault;
 #[allow(unsafe_code)]
 pub mod ffi;

@@ -220,8 +220,18 @@ pub fn lookup<V: TableRow>(
     vr: ValueReference,
     kind: V::Kind,
 ) -> Result<&'static V, Fault> {
-    match row(table, vr) {
-        Some(v) if v.kind() == kind => Ok(v),
+    lookup_index(table, vr, kind).map(|(_, v)| v)
+}
+
+/// As [`lookup`], with the row's index in `table` (what [`crate::checked`] remembers).
+#[inline]
+pub fn lookup_index<V: TableRow>(
+    table: &'static [V],
+    vr: ValueReference,
+    kind: V::Kind,
+) -> Result<(usize, &'static V), Fault> {
+    match table.iter().position(|v| v.value_reference() == vr) {
+        Some(i) if table[i].kind() == kind => Ok((i, &table[i])),
         _ => Err(lookup_fault(table, vr, kind)),
     }
 }

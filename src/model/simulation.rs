@@ -122,6 +122,14 @@ pub struct Simulation {
     dynamics: Dynamics,
     /// Slip's working memory, when the balls slip.
     slip: Option<Box<SlipScratch>>,
+    /// cos ψ, sin ψ of the sensor's axis (`sensor_direction`, a parameter: fixed for the run).
+    sensor_axis: [f64; 2],
+}
+
+/// cos ψ, sin ψ of the sensor's axis at `sensor_direction` ψ \[rad\].
+fn sensor_axis(sensor_direction: f64) -> [f64; 2] {
+    let (sin, cos) = sensor_direction.sin_cos();
+    [cos, sin]
 }
 
 impl Simulation {
@@ -181,6 +189,7 @@ impl Simulation {
             noise_draws: 0,
             dynamics,
             slip: None,
+            sensor_axis: sensor_axis(params.housing.sensor_direction),
         }
         .with_slip_scratch())
     }
@@ -336,7 +345,7 @@ impl Simulation {
         let (q, v, a, contact, housing, sensor) = match (&self.dynamics, &self.housing) {
             (Dynamics::Rigid { motion, .. }, _) => {
                 let (a, contact) = bearing.evaluate(time, &motion.q, &motion.v);
-                let (sensor_sin, sensor_cos) = p.housing.sensor_direction.sin_cos();
+                let [sensor_cos, sensor_sin] = self.sensor_axis;
                 (
                     motion.q,
                     motion.v,
@@ -487,6 +496,7 @@ impl Simulation {
             noise_draws: s.noise_draws,
             dynamics: s.dynamics,
             slip: None,
+            sensor_axis: sensor_axis(s.params.housing.sensor_direction),
         }
         .with_slip_scratch())
     }

@@ -10,6 +10,7 @@
 mod harness;
 
 mod bearing_fmu;
+mod checked;
 mod fuzz;
 mod instances;
 mod lifecycle;

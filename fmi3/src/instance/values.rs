@@ -18,22 +18,36 @@ pub(super) fn get_float64<M: Fmi3Model>(
     values: &mut [f64],
 ) -> Result<Status, Fault> {
     let table = M::info3().variables;
-    instance.prepare_get(table, vrs, Kind::Float64, values.len())?;
+    if let Some(remembered) = instance.prepare_get(table, vrs, Kind::Float64, values.len())? {
+        // Scalars only, one value each, their references checked.
+        let rows = instance.remembered_rows(remembered);
+        for (v, out) in rows.zip(values.iter_mut()) {
+            *out = scalar(instance, v)?;
+        }
+        return Ok(Status::Ok);
+    }
     let mut at = 0;
     for vr in vrs {
         let v = M::info3().lookup(*vr, Kind::Float64)?;
         let n = instance.size_of(v)?;
         let out = &mut values[at..at + n];
-        if v.causality == Causality::Independent {
-            out[0] = instance.core.time;
-        } else if v.dimension.is_some() {
+        if v.dimension.is_some() {
             instance.core.model.get_float64_array(*vr, out)?;
         } else {
-            out[0] = instance.core.model.get_real(*vr)?;
+            out[0] = scalar(instance, v)?;
         }
         at += n;
     }
     Ok(Status::Ok)
+}
+
+/// The value of a scalar Float64: the independent variable is the instance's time.
+fn scalar<M: Fmi3Model>(instance: &Instance<M>, v: &Variable) -> Result<f64, Fault> {
+    if v.causality == Causality::Independent {
+        Ok(instance.core.time)
+    } else {
+        Ok(instance.core.model.get_real(v.value_reference)?)
+    }
 }
 
 /// fmi3GetUInt64: structural parameters, which the model keeps as non-negative Integers.
