@@ -247,19 +247,39 @@ pub(super) fn error_norm_over<W: StageWeights + ?Sized, const N: usize>(
     e: &W,
     e_low: Option<&W>,
 ) -> f64 {
+    use wide::f64x2;
     let h = start.h;
     let estimate = e.sums(k);
     let low = e_low.map(|low| low.sums(k));
-    let (mut sum, mut sum_low) = (0.0, 0.0);
+    let (mut sq, mut sv) = ([0.0; N], [0.0; N]);
     for i in 0..N {
-        let (sq, sv) = start.scale.scale(i, start.y, y_new);
-        let (eq, ev) = (estimate.q[i], estimate.v[i]);
-        match low {
-            None => sum += (h * eq / sq).powi(2) + (h * ev / sv).powi(2),
-            Some(low) => {
-                let (lq, lv) = (low.q[i], low.v[i]);
-                sum += (eq / sq).powi(2) + (ev / sv).powi(2);
-                sum_low += (lq / sq).powi(2) + (lv / sv).powi(2);
+        (sq[i], sv[i]) = start.scale.scale(i, start.y, y_new);
+    }
+    // Per component ((f x_q)/s_q)² + ((f x_v)/s_v)², two components to a vector register (f = 1
+    // changes no bit); the sums over the components stay in component order.
+    let squares = |d: &Derivative<N>, f: f64| -> [f64; N] {
+        let pair = |x: &[f64; N], i: usize| f64x2::new([x[i], x[i + 1]]);
+        let mut out = [0.0; N];
+        let mut i = 0;
+        while i + 1 < N {
+            let q = f64x2::splat(f) * pair(&d.q, i) / pair(&sq, i);
+            let v = f64x2::splat(f) * pair(&d.v, i) / pair(&sv, i);
+            out[i..i + 2].copy_from_slice(&(q * q + v * v).to_array());
+            i += 2;
+        }
+        if i < N {
+            out[i] = (f * d.q[i] / sq[i]).powi(2) + (f * d.v[i] / sv[i]).powi(2);
+        }
+        out
+    };
+    let (mut sum, mut sum_low) = (0.0, 0.0);
+    match low {
+        None => squares(&estimate, h).iter().for_each(|x| sum += x),
+        Some(low) => {
+            let (terms, terms_low) = (squares(&estimate, 1.0), squares(&low, 1.0));
+            for i in 0..N {
+                sum += terms[i];
+                sum_low += terms_low[i];
             }
         }
     }
@@ -692,6 +712,68 @@ mod tests {
                 (sums.q[i].to_bits(), sums.v[i].to_bits()),
                 (q.to_bits(), v.to_bits())
             );
+        }
+    }
+
+    /// The error norm against one component at a time (the form before the vector registers),
+    /// for `N` components, with and without the blended low-order estimate.
+    fn error_norm_matches_the_scalar_one<const N: usize>(seed: usize) {
+        let value = |j: usize, i: usize| {
+            ((j * 5 + i * 11 + seed * 3) as f64 * 0.41).cos() * 10f64.powi(i as i32 - 3)
+        };
+        let k: Vec<Derivative<N>> = (0..7)
+            .map(|j| MotionState {
+                q: std::array::from_fn(|i| value(j, i)),
+                v: std::array::from_fn(|i| value(j + 2, i)),
+            })
+            .collect();
+        let (e, e_low): (Vec<f64>, Vec<f64>) = (0..7)
+            .map(|j| (0.01 * (j as f64 - 2.5), 0.02 / (j as f64 + 1.0)))
+            .unzip();
+        let y = k[3];
+        let y_new = k[4];
+        let settings = AdaptiveSettings::default();
+        let scale = ErrorScale {
+            settings: &settings,
+            weights: std::array::from_fn(|i| (1.0 + i as f64, 2.0 - 0.1 * i as f64)),
+        };
+        let start = StepStart {
+            t: 0.0,
+            h: 3e-4,
+            t_new: 3e-4,
+            y: &y,
+            k1: &k[0],
+            scale: &scale,
+        };
+        let h = start.h;
+        let (mut sum, mut sum_low, mut sum_h) = (0.0_f64, 0.0_f64, 0.0_f64);
+        for i in 0..N {
+            let (sq, sv) = scale.scale(i, &y, &y_new);
+            let (mut eq, mut ev, mut lq, mut lv) = (0.0, 0.0, 0.0, 0.0);
+            for j in 0..7 {
+                (eq, ev) = (eq + e[j] * k[j].q[i], ev + e[j] * k[j].v[i]);
+                (lq, lv) = (lq + e_low[j] * k[j].q[i], lv + e_low[j] * k[j].v[i]);
+            }
+            sum_h += (h * eq / sq).powi(2) + (h * ev / sv).powi(2);
+            sum += (eq / sq).powi(2) + (ev / sv).powi(2);
+            sum_low += (lq / sq).powi(2) + (lv / sv).powi(2);
+        }
+        let components = (2 * N) as f64;
+        let single = (sum_h / components).sqrt();
+        let blended = h.abs() * sum / ((sum + 0.01 * sum_low) * components).sqrt();
+        let norm = |low| error_norm_over(&k, &start, &y_new, &e[..], low);
+        assert_eq!(norm(None).to_bits(), single.to_bits());
+        assert_eq!(norm(Some(&e_low[..])).to_bits(), blended.to_bits());
+    }
+
+    #[test]
+    fn the_error_norm_is_the_scalar_one_bit_for_bit() {
+        // A term one rounding apart often leaves the root's bits alone: many states.
+        for seed in 0..200 {
+            error_norm_matches_the_scalar_one::<1>(seed);
+            error_norm_matches_the_scalar_one::<2>(seed);
+            error_norm_matches_the_scalar_one::<3>(seed);
+            error_norm_matches_the_scalar_one::<4>(seed);
         }
     }
 
