@@ -119,7 +119,7 @@ impl ModelInfo {
     }
 }
 
-fmu_core::table_row!(Variable, Kind, Causality, dimension);
+fmu_core::table_row!(Variable, Kind, Causality, dimension, Independent);
 
 impl Variable {
     /// Whether fmi3Set{type} may change this variable in `state` (sections 2.3 and 4.2: structural

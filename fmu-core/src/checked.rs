@@ -43,6 +43,7 @@ struct Class<V: Version> {
 }
 
 impl<V: Version> Class<V> {
+    #[inline(always)]
     fn is(&self, table: &'static [V::Row], kind: KindOf<V>, access: Access) -> bool {
         std::ptr::eq(self.table, table) && self.kind == kind && self.access == access
     }
@@ -61,6 +62,8 @@ struct Slot<V: Version> {
     rows: [u16; CAPACITY],
     /// Whether any of the variables is calculated (read after the model's calculate_values).
     calculated: bool,
+    /// Whether any of the variables is the independent variable.
+    independent: bool,
 }
 
 /// A remembered array, as [`Checked::find`] or [`Checked::remember`] found or kept it.
@@ -69,6 +72,9 @@ pub struct Remembered {
     slot: usize,
     /// Whether any of the variables is calculated.
     pub calculated: bool,
+    /// Whether any of the variables is the independent variable (its value is the instance's
+    /// time, not the model's).
+    pub independent: bool,
 }
 
 /// The arrays an instance checked last.
@@ -88,6 +94,7 @@ impl<V: Version> Default for Checked<V> {
                 vrs: [0; CAPACITY],
                 rows: [0; CAPACITY],
                 calculated: false,
+                independent: false,
             }),
             next: 0,
         }
@@ -104,20 +111,27 @@ impl<V: Version> Checked<V> {
         state: State<V>,
         vrs: &[ValueReference],
     ) -> Option<Remembered> {
-        // The cheapest test first: a host's arrays of different classes differ in length.
-        let slot = self.slots.iter().position(|s| {
-            s.len == vrs.len()
+        for (slot, s) in self.slots.iter().enumerate() {
+            // The cheapest test first: a host's arrays of different classes differ in length.
+            if s.len == vrs.len()
                 && s.class.as_ref().is_some_and(|c| c.is(table, kind, access))
                 && s.state == state
                 && s.vrs[..s.len] == *vrs
-        })?;
-        let calculated = self.slots[slot].calculated;
-        Some(Remembered { slot, calculated })
+            {
+                let (calculated, independent) = (s.calculated, s.independent);
+                return Some(Remembered {
+                    slot,
+                    calculated,
+                    independent,
+                });
+            }
+        }
+        None
     }
 
     /// Remembers `vrs`, which just passed every check for this table, type and direction in
-    /// `state`, with the table index of each reference's row (`rows`) and whether any is
-    /// calculated; it replaces the array of the same class, else an empty slot, else the oldest.
+    /// `state`, with the table index of each reference's row (`rows`); whether any is calculated
+    /// or the independent variable follows from the rows. It replaces the array of the same class, else an empty slot, else the oldest.
     /// An array longer than [`CAPACITY`] or of a table too long for the indices is not
     /// remembered.
     pub fn remember(
@@ -125,7 +139,6 @@ impl<V: Version> Checked<V> {
         (table, kind, access): (&'static [V::Row], KindOf<V>, Access),
         state: State<V>,
         (vrs, rows): (&[ValueReference], &[u16]),
-        calculated: bool,
     ) -> Option<Remembered> {
         if vrs.len() > CAPACITY || rows.len() != vrs.len() || table.len() > usize::from(u16::MAX) {
             return None;
@@ -152,8 +165,15 @@ impl<V: Version> Checked<V> {
         s.len = vrs.len();
         s.vrs[..vrs.len()].copy_from_slice(vrs);
         s.rows[..rows.len()].copy_from_slice(rows);
-        s.calculated = calculated;
-        Some(Remembered { slot, calculated })
+        let row = |i: &u16| &table[usize::from(*i)];
+        s.calculated = rows.iter().any(|i| row(i).is_calculated());
+        s.independent = rows.iter().any(|i| row(i).is_independent());
+        let (calculated, independent) = (s.calculated, s.independent);
+        Some(Remembered {
+            slot,
+            calculated,
+            independent,
+        })
     }
 
     /// The rows of a remembered array, in the order of its references.

@@ -516,7 +516,7 @@ impl<V: Version, M: FmuModel> Instance<V, M> {
         }
         let state = self.core.state;
         let rows = &rows[..vrs.len()];
-        let remembered = self.checked.remember(class, state, (vrs, rows), calculated);
+        let remembered = self.checked.remember(class, state, (vrs, rows));
         Ok((remembered, calculated))
     }
 
@@ -604,7 +604,7 @@ impl<V: Version, M: FmuModel> Instance<V, M> {
         if vrs.len() <= CAPACITY {
             let state = self.core.state;
             let rows = &rows[..vrs.len()];
-            self.checked.remember(class, state, (vrs, rows), false);
+            self.checked.remember(class, state, (vrs, rows));
         }
         Ok(())
     }

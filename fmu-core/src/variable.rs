@@ -164,38 +164,64 @@ pub trait TableRow: fmt::Debug + Sync + 'static {
     fn dimension(&self) -> Option<ValueReference> {
         None
     }
+    /// Whether it is the independent variable (FMI 3.0's time), whose value is the instance's
+    /// clock, not the model's.
+    fn is_independent(&self) -> bool {
+        false
+    }
 
-    /// Finiteness and min/max of a floating-point value.
+    /// Finiteness and min/max of a floating-point value. Inlined (every value set passes here):
+    /// one test accepts a value, the refusals are told apart and built out of line.
+    #[inline]
     fn check_float(&'static self, value: f64) -> Result<(), Fault>
     where
         Self: Sized,
     {
-        if !value.is_finite() {
-            return Err(Fault::variable(self, Refusal::NotFinite { value }));
+        if value.is_finite() && inside(self.limits(), value) {
+            return Ok(());
         }
-        self.check_range(value)
+        Err(refusal(self, value, self.limits()))
     }
 
     /// min/max of a value (an integer's too, as f64).
+    #[inline]
     fn check_range(&'static self, value: f64) -> Result<(), Fault>
     where
         Self: Sized,
     {
-        let (min, max) = self.limits();
-        let below = min.is_some_and(|lo| value < lo);
-        let above = max.is_some_and(|hi| value > hi);
-        if below || above {
-            let limit = match (min, max) {
-                (Some(lo), Some(hi)) => format!("[{}, {}]", number(lo), number(hi)),
-                (Some(lo), None) => format!("[{}, +inf)", number(lo)),
-                (None, Some(hi)) => format!("(-inf, {}]", number(hi)),
-                (None, None) => unreachable!("no limit was exceeded"),
-            };
-            let value = number(value);
-            return Err(Fault::variable(self, Refusal::OutOfRange { value, limit }));
+        if inside(self.limits(), value) {
+            return Ok(());
         }
-        Ok(())
+        Err(refusal(self, value, self.limits()))
     }
+}
+
+/// Whether `value` is inside the limits (inclusive) that are declared; NaN is inside none.
+#[inline]
+fn inside((min, max): (Option<f64>, Option<f64>), value: f64) -> bool {
+    value >= min.unwrap_or(f64::NEG_INFINITY) && value <= max.unwrap_or(f64::INFINITY)
+}
+
+/// Why [`TableRow::check_float`] or [`TableRow::check_range`] refused `value`: not a finite
+/// number, or outside `(min, max)`.
+#[cold]
+#[inline(never)]
+fn refusal(
+    variable: &'static dyn Described,
+    value: f64,
+    (min, max): (Option<f64>, Option<f64>),
+) -> Fault {
+    if !value.is_finite() {
+        return Fault::variable(variable, Refusal::NotFinite { value });
+    }
+    let limit = match (min, max) {
+        (Some(lo), Some(hi)) => format!("[{}, {}]", number(lo), number(hi)),
+        (Some(lo), None) => format!("[{}, +inf)", number(lo)),
+        (None, Some(hi)) => format!("(-inf, {}]", number(hi)),
+        (None, None) => unreachable!("no limit was exceeded"),
+    };
+    let value = number(value);
+    Fault::variable(variable, Refusal::OutOfRange { value, limit })
 }
 
 /// A variable as a [`Fault`] names it, whatever its version's table.
@@ -260,11 +286,12 @@ fn lookup_fault<V: TableRow>(table: &'static [V], vr: ValueReference, kind: V::K
 
 /// Implements [`TableRow`] for a version's variable struct with the fields `name`,
 /// `value_reference`, `kind`, `causality` (with `Output` and `CalculatedParameter`), `min`, `max`
-/// and, for a table with arrays, `dimension`. The two versions' tables have the same fields for
-/// what the shared checks read.
+/// and, for a table with arrays and an independent variable, `dimension` and the independent
+/// causality's variant. The two versions' tables have the same fields for what the shared checks
+/// read.
 #[macro_export]
 macro_rules! table_row {
-    ($variable:ty, $kind:ty, $causality:ident $(, $dimension:ident)?) => {
+    ($variable:ty, $kind:ty, $causality:ident $(, $dimension:ident, $independent:ident)?) => {
         impl $crate::variable::TableRow for $variable {
             type Kind = $kind;
 
@@ -293,6 +320,10 @@ macro_rules! table_row {
 
             $(fn dimension(&self) -> Option<$crate::ValueReference> {
                 self.$dimension
+            }
+
+            fn is_independent(&self) -> bool {
+                matches!(self.causality, $causality::$independent)
             })?
         }
     };

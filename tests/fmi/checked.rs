@@ -198,6 +198,11 @@ fn fmi3_an_invalid_reference_or_state_after_a_remembered_success_is_refused() {
     for _ in 0..2 {
         assert_eq!(get_f64_into(&f, &vrs, &mut out, 2), h3::OK);
     }
+    // The time written in place of x: read from the instance's clock, not the model.
+    vrs[0] = 0;
+    assert_eq!(get_f64_into(&f, &vrs, &mut out, 2), h3::OK);
+    assert_eq!(out[0], H);
+    vrs[0] = vr::X;
     vrs[1] = UNKNOWN_VR;
     f.refused(
         get_f64_into(&f, &vrs, &mut out, 2),

@@ -175,3 +175,49 @@ fn out_of_range_realism_values_are_refused_naming_the_field() {
         "{m}"
     );
 }
+
+/// Without the housing the sensor reads the ring's acceleration along its axis ψ; the FMU keeps
+/// the axis's cosine and sine for the run, so they must follow every way ψ reaches it.
+#[test]
+fn the_rigid_sensor_follows_sensor_direction_set_before_initialization_and_restored() {
+    let along = |f: &F, psi: f64| {
+        let (s, x) = f.get_real(&[vr::AX, vr::AY, vr::SENSOR_ACCELERATION]);
+        f.ok(s, "fmi2GetReal");
+        let (sin, cos) = f64::sin_cos(psi);
+        assert!(x[0] != 0.0 && x[1] != 0.0, "{x:?}");
+        let expected = x[0] * cos + x[1] * sin;
+        assert!(
+            (x[2] - expected).abs() <= 1e-12 * expected.abs(),
+            "psi {psi}: sensor {} against {expected}",
+            x[2]
+        );
+    };
+    // Set twice before initialization: the last value counts.
+    let f = F::in_init("sensor along psi");
+    for psi in [0.3, 1.1] {
+        f.ok(f.set_real(&[vr::SENSOR_DIRECTION], &[psi]), "fmi2SetReal");
+    }
+    f.ok(f.exit_init(), "fmi2ExitInitializationMode");
+    steps(&f, 0, 40);
+    along(&f, 1.1);
+    // Restored, in memory and from bytes, into an instance whose sensor points elsewhere (ψ =
+    // 0, the default).
+    let state = f.get_state();
+    let bytes = f.serialize(state);
+    let reference = steps(&f, 40, 5);
+    let g = F::stepped("sensor at psi 0", 40);
+    along(&g, 0.0);
+    assert_eq!(g.set_state(state), OK);
+    along(&g, 1.1);
+    let h = F::stepped("sensor at psi 0, restored from bytes", 40);
+    let mut restored = std::ptr::null_mut();
+    assert_eq!(h.deserialize(&bytes, &mut restored), OK);
+    assert_eq!(h.set_state(restored), OK);
+    along(&h, 1.1);
+    for restored in [&g, &h] {
+        assert_eq!(steps(restored, 40, 5), reference);
+        along(restored, 1.1);
+    }
+    h.free_state(restored);
+    f.free_state(state);
+}

@@ -176,6 +176,7 @@ api! {
 }
 
 /// fmi2SetReal's check of each value: finite and inside min/max.
+#[inline]
 fn check_real(v: &'static Variable, x: f64) -> Result<(), Fault> {
     #[cfg(feature = "panic-test")]
     if x == crate::PANIC_TEST_VALUE {

@@ -19,10 +19,17 @@ pub(super) fn get_float64<M: Fmi3Model>(
 ) -> Result<Status, Fault> {
     let table = M::info3().variables;
     if let Some(remembered) = instance.prepare_get(table, vrs, Kind::Float64, values.len())? {
-        // Scalars only, one value each, their references checked.
-        let rows = instance.remembered_rows(remembered);
-        for (v, out) in rows.zip(values.iter_mut()) {
-            *out = scalar(instance, v)?;
+        // Scalars only, one value each, their references checked; all of them the model's
+        // values unless one is the time.
+        if remembered.independent {
+            let rows = instance.remembered_rows(remembered);
+            for (v, out) in rows.zip(values.iter_mut()) {
+                *out = scalar(instance, v)?;
+            }
+        } else {
+            for (vr, out) in vrs.iter().zip(values.iter_mut()) {
+                *out = instance.core.model.get_real(*vr)?;
+            }
         }
         return Ok(Status::Ok);
     }
@@ -41,12 +48,14 @@ pub(super) fn get_float64<M: Fmi3Model>(
     Ok(Status::Ok)
 }
 
-/// The value of a scalar Float64: the independent variable is the instance's time.
-fn scalar<M: Fmi3Model>(instance: &Instance<M>, v: &Variable) -> Result<f64, Fault> {
+/// The value of a scalar Float64: the independent variable is the instance's time. Inlined
+/// into the read loops, like the model's `get_real` (every output is read at every step).
+#[inline(always)]
+fn scalar<M: Fmi3Model>(instance: &Instance<M>, v: &Variable) -> Result<f64, ModelFault> {
     if v.causality == Causality::Independent {
         Ok(instance.core.time)
     } else {
-        Ok(instance.core.model.get_real(v.value_reference)?)
+        instance.core.model.get_real(v.value_reference)
     }
 }
 
@@ -62,6 +71,7 @@ pub fn read_boolean<M: FmuModel>(model: &M, vr: fmi3ValueReference) -> Result<u8
 }
 
 /// fmi3SetFloat64's check of each value: finite and inside min/max.
+#[inline]
 pub fn check_float64(v: &'static Variable, x: f64) -> Result<(), Fault> {
     #[cfg(feature = "panic-test")]
     if x == crate::PANIC_TEST_VALUE {
