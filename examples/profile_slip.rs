@@ -5,8 +5,13 @@
 //!
 //! `profile_slip hash`: 1 s of every case, one hash of all outputs each, to check that a
 //! change leaves every output bit as it was.
+//!
+//! `profile_slip time CASE...`: the best wall-clock time of 15 runs of each case, the runs of
+//! the cases interleaved (so that a neighbour's load falls on all of them), and each case's
+//! ratio to the first: a second figure beside the instruction counts.
 
 use std::hash::{DefaultHasher, Hash, Hasher};
+use std::time::Instant;
 
 use bearing::model::cases::{run_sampled, CWRU_SAMPLE_RATE};
 use bearing::model::{
@@ -114,6 +119,25 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Some("hash") => {
             for name in CASES {
                 println!("{}", run(name, 1.0, true)?);
+            }
+        }
+        Some("time") => {
+            let names = &args[1..];
+            let mut best = vec![f64::INFINITY; names.len()];
+            for _ in 0..15 {
+                for (name, best) in names.iter().zip(&mut best) {
+                    let start = Instant::now();
+                    run(name, 1.0, false)?;
+                    *best = best.min(start.elapsed().as_secs_f64());
+                }
+            }
+            for (name, seconds) in names.iter().zip(&best) {
+                println!(
+                    "{name}: {:.2} ms, {:.3}x {}",
+                    seconds * 1e3,
+                    seconds / best[0],
+                    names[0]
+                );
             }
         }
         Some(name) => println!("{}", run(name, 1.0, false)?),

@@ -445,6 +445,32 @@ impl BearingModel {
             .excitation(self.slipped_delta(nominal, segment.deviation(i, tau)))
     }
 
+    /// The ball k0 = ⌊Δ_1/pitch⌋ of the lattice Δ_1 − 2π k/Z (race defects): the one nearest
+    /// behind the defect's leading edge. Every other ball's Δ is its Δ plus a whole number of
+    /// pitches (to rounding, far below `PAST_DEFECT_MARGIN`): when it is past the defect's far
+    /// edge, so are all.
+    #[inline(always)]
+    fn nearest_ball_behind_defect(&self, o: &Orientation) -> usize {
+        // Δ_1/pitch < Z: through u32, a cheaper conversion than to usize, with the same value.
+        ((o.defect_delta * self.balls_per_radian) as u32 as usize)
+            .min(self.params.ball_count as usize - 1)
+    }
+
+    /// Whether no ball at its cage position can be inside the defect (its Δ in [0, φ]): false
+    /// means perhaps.
+    #[inline(always)]
+    pub(super) fn no_ball_in_defect(&self, o: &Orientation) -> bool {
+        let angle = self.defect.angle;
+        match self.params.defect_location {
+            _ if self.defect.is_healthy() => true,
+            DefectLocation::Ball => !(o.defect_delta >= 0.0 && o.defect_delta <= angle),
+            _ => {
+                let nearest = self.nearest_ball_behind_defect(o);
+                o.defect_delta - self.offset_angle[nearest] > angle + PAST_DEFECT_MARGIN
+            }
+        }
+    }
+
     /// Calls `f(i, H_i)` for each ball inside the defect (H_i > 0 or at its edges), found from
     /// Δ_1 directly instead of testing every ball: ball k0 = ⌊Δ_1/pitch⌋ is the nearest behind
     /// the leading edge, and balls k0−1, k0−2, ... follow at one pitch each. An outer-race
@@ -467,10 +493,7 @@ impl BearingModel {
                 return;
             }
         };
-        // Δ_1/pitch < Z: through u32, a cheaper conversion than to usize, with the same value.
-        let nearest = ((o.defect_delta * self.balls_per_radian) as u32 as usize).min(z - 1);
-        // Every candidate's Δ is the nearest ball's plus a whole number of pitches (to rounding,
-        // far below the margin): when the nearest is past the defect's far edge, so are all.
+        let nearest = self.nearest_ball_behind_defect(o);
         if o.defect_delta - self.offset_angle[nearest] > self.defect.angle + PAST_DEFECT_MARGIN {
             return;
         }
@@ -541,19 +564,35 @@ impl BearingModel {
     ) -> [f64; 2] {
         let near = self.balls_near_defect(o, segment.max_deviation);
         let (along, across) = to_cage_frame(o, x, y);
-        let balls = SlippedPairs::new(self, o, segment, tau, near);
         let reach = segment.max_angle_from_cage(tau);
-        let [f_along, f_across] = if balls.all_tiny && balls.near == 0 {
+        let [f_along, f_across] = if near == 0 && segment.all_turns_tiny(tau) {
             // The usual case, without a test per pair: every turn by the two-term series and
             // no ball near the defect.
-            self.sum_slipped_pairs(along, across, reach, balls.pairs(), |j| {
+            let pairs = (self.params.ball_count as usize)
+                .div_ceil(2)
+                .min(MAX_BALLS / 2);
+            self.sum_slipped_pairs(along, across, reach, pairs, |j| {
                 let (oc, os) = segment.pair_turned(j, tau);
                 (oc, os, None)
             })
         } else {
-            self.sum_slipped_pairs(along, across, reach, balls.pairs(), |j| balls.pair(j))
+            let balls = SlippedPairs::new(self, o, segment, tau, near);
+            self.sum_slipped_pairs_of(&balls, along, across, reach)
         };
         from_cage_frame(o, f_along, f_across)
+    }
+
+    /// [`Self::sum_slipped_pairs`] of `balls`, each pair tested for its turns and the defect:
+    /// out of the usual case's way (its registers and stack).
+    #[inline(never)]
+    fn sum_slipped_pairs_of(
+        &self,
+        balls: &SlippedPairs,
+        along: f64,
+        across: f64,
+        reach: f64,
+    ) -> [f64; 2] {
+        self.sum_slipped_pairs(along, across, reach, balls.pairs(), |j| balls.pair(j))
     }
 
     /// The cage-frame contact force of `pairs` pairs of balls with the ring at (along, across)

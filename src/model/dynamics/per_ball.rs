@@ -157,7 +157,7 @@ impl BearingModel {
         // The defect's sine is needed only with a ball inside, seldom; apart from the sums,
         // whose registers a call inside their loop would spill.
         let angle = f64x2::splat(self.defect.angle);
-        let any_inside = !self.defect.is_healthy()
+        let any_inside = !self.no_ball_in_defect(o)
             && (0..pairs).any(|j| {
                 let d = delta(j);
                 (d.simd_ge(f64x2::ZERO) & d.simd_le(angle)).any()
