@@ -141,9 +141,9 @@ pub trait Tableau: Clone + Copy + std::fmt::Debug + PartialEq + Default + 'stati
 /// [`Tableau::attempt`]): `attempt_written_out!(Pair, f, start, [stage rows], B, E, E_LOW)`, a
 /// row per stage 2..=s as the (index, weight) terms of its nonzero weights ([`nonzero_terms`]),
 /// `B` the solution's weights over every stage, `E` and `E_LOW` (an `Option`) the error's
-/// nonzero terms (see [`error_norm_over`]). With constant row lengths each sum is unrolled; the
-/// generic loop of [`Tableau::attempt`] costs 8–11 % more instructions a simulated second on the
-/// bearing, for the same operations in the same order.
+/// nonzero terms (see [`error_norm_over`]). With constant row lengths each sum is unrolled: the
+/// same operations in the same order as the generic loop of [`Tableau::attempt`], in fewer
+/// instructions (docs/PERFORMANCE.md, "the solver's overhead").
 macro_rules! attempt_written_out {
     (
         $pair:ty, $f:expr, $start:expr, [$($row:expr),+ $(,)?], $b:expr, $e:expr, $e_low:expr
@@ -202,8 +202,8 @@ impl StageWeights for [(usize, f64)] {
 
 /// Σ_j w_j k_j over the (w_j, k_j) of `terms`, each component's sum in their order from +0, as
 /// a scalar loop per component would give it bit for bit, but two components to a vector
-/// register (`wide::f64x2`: a lane's multiply and add are the scalar ones). LLVM kept about half
-/// of these sums scalar: one pass of vectors cut 1.7 % of case 1's instructions.
+/// register (`wide::f64x2`: a lane's multiply and add are the scalar ones), where LLVM had kept
+/// about half of these sums scalar.
 #[inline(always)]
 fn weighted_sums<'k, const N: usize>(
     terms: impl Iterator<Item = (f64, &'k Derivative<N>)> + Clone,
