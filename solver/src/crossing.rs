@@ -10,6 +10,7 @@
 //! interpolated state.
 
 use serde::{Deserialize, Serialize};
+use wide::f64x2;
 
 use super::adaptive::{is_finite, AdaptiveSettings, Derivative, ErrorScale, StepStart, Tableau};
 use super::control::{check_step_size, toward, StepSizer, LOG_ERROR_FLOOR};
@@ -45,24 +46,7 @@ impl<const N: usize> Segment<N> {
         }
         let h = self.t1 - self.t0;
         let s = (t - self.t0) / h;
-        let (s2, s3) = (s * s, s * s * s);
-        let (s4, s5) = (s3 * s, s3 * s2);
-        let position = [
-            1.0 - 10.0 * s3 + 15.0 * s4 - 6.0 * s5,
-            s - 6.0 * s3 + 8.0 * s4 - 3.0 * s5,
-            0.5 * (s2 - 3.0 * s3 + 3.0 * s4 - s5),
-            10.0 * s3 - 15.0 * s4 + 6.0 * s5,
-            -4.0 * s3 + 7.0 * s4 - 3.0 * s5,
-            0.5 * (s3 - 2.0 * s4 + s5),
-        ];
-        let velocity = [
-            -30.0 * s2 + 60.0 * s3 - 30.0 * s4,
-            1.0 - 18.0 * s2 + 32.0 * s3 - 15.0 * s4,
-            0.5 * (2.0 * s - 9.0 * s2 + 12.0 * s3 - 5.0 * s4),
-            30.0 * s2 - 60.0 * s3 + 30.0 * s4,
-            -12.0 * s2 + 28.0 * s3 - 15.0 * s4,
-            0.5 * (3.0 * s2 - 8.0 * s3 + 5.0 * s4),
-        ];
+        let (position, velocity) = hermite_weights(s);
         let mut out = self.y0;
         for i in 0..N {
             let values = [
@@ -83,6 +67,46 @@ impl<const N: usize> Segment<N> {
         }
         out
     }
+}
+
+/// The quintic Hermite weights at s ∈ \[0, 1\] of (q0, h q̇0, h² q̈0, q1, h q̇1, h² q̈1): for the
+/// position, and their derivatives in s for the velocity.
+#[inline(always)]
+fn hermite_weights(s: f64) -> ([f64; 6], [f64; 6]) {
+    let (s2, s3) = (s * s, s * s * s);
+    let (s4, s5) = (s3 * s, s3 * s2);
+    // Weights 2..=6 as (position, velocity) pairs in one vector register each: the same
+    // operations lane by lane as the one-weight forms (a product by 1 is exact), the position's
+    // in the powers (s³, s⁴, s⁵), the velocity's in (s², s³, s⁴).
+    let lanes = |position: f64, velocity: f64| f64x2::new([position, velocity]);
+    let (x, y, z) = (lanes(s3, s2), lanes(s4, s3), lanes(s5, s4));
+    let half = f64x2::splat(0.5);
+    let pairs = [
+        lanes(s, 1.0) - lanes(6.0, 18.0) * x + lanes(8.0, 32.0) * y - lanes(3.0, 15.0) * z,
+        half * (lanes(1.0, 2.0) * lanes(s2, s) - lanes(3.0, 9.0) * x + lanes(3.0, 12.0) * y
+            - lanes(1.0, 5.0) * z),
+        lanes(10.0, 30.0) * x - lanes(15.0, 60.0) * y + lanes(6.0, 30.0) * z,
+        lanes(-4.0, -12.0) * x + lanes(7.0, 28.0) * y - lanes(3.0, 15.0) * z,
+        half * (lanes(1.0, 3.0) * x - lanes(2.0, 8.0) * y + lanes(1.0, 5.0) * z),
+    ]
+    .map(|pair| pair.to_array());
+    let position = [
+        1.0 - 10.0 * s3 + 15.0 * s4 - 6.0 * s5,
+        pairs[0][0],
+        pairs[1][0],
+        pairs[2][0],
+        pairs[3][0],
+        pairs[4][0],
+    ];
+    let velocity = [
+        -30.0 * s2 + 60.0 * s3 - 30.0 * s4,
+        pairs[0][1],
+        pairs[1][1],
+        pairs[2][1],
+        pairs[3][1],
+        pairs[4][1],
+    ];
+    (position, velocity)
 }
 
 /// One method's step-size controller state.
@@ -339,6 +363,38 @@ mod tests {
     use super::*;
     use crate::adaptive::{Dop853, Dopri5};
     use crate::test_problems::LinearOscillator;
+
+    #[test]
+    fn paired_hermite_weights_are_the_one_weight_forms_bit_for_bit() {
+        for k in 0..=2000 {
+            let s = f64::from(k) / 2000.0 + if k % 3 == 1 { 1e-7 } else { 0.0 };
+            let (s2, s3) = (s * s, s * s * s);
+            let (s4, s5) = (s3 * s, s3 * s2);
+            let position = [
+                1.0 - 10.0 * s3 + 15.0 * s4 - 6.0 * s5,
+                s - 6.0 * s3 + 8.0 * s4 - 3.0 * s5,
+                0.5 * (s2 - 3.0 * s3 + 3.0 * s4 - s5),
+                10.0 * s3 - 15.0 * s4 + 6.0 * s5,
+                -4.0 * s3 + 7.0 * s4 - 3.0 * s5,
+                0.5 * (s3 - 2.0 * s4 + s5),
+            ];
+            let velocity = [
+                -30.0 * s2 + 60.0 * s3 - 30.0 * s4,
+                1.0 - 18.0 * s2 + 32.0 * s3 - 15.0 * s4,
+                0.5 * (2.0 * s - 9.0 * s2 + 12.0 * s3 - 5.0 * s4),
+                30.0 * s2 - 60.0 * s3 + 30.0 * s4,
+                -12.0 * s2 + 28.0 * s3 - 15.0 * s4,
+                0.5 * (3.0 * s2 - 8.0 * s3 + 5.0 * s4),
+            ];
+            let bits = |w: [f64; 6]| w.map(f64::to_bits);
+            let (p, v) = hermite_weights(s);
+            assert_eq!(
+                (bits(p), bits(v)),
+                (bits(position), bits(velocity)),
+                "s = {s}"
+            );
+        }
+    }
 
     #[test]
     fn quintic_hermite_is_exact_for_a_quintic() {
