@@ -539,7 +539,27 @@ impl BearingModel {
             sum += f64x2::splat(q[0]) * directions[0];
             sum += f64x2::splat(q[1]) * directions[1];
         }
-        let [mut f_along, mut f_across] = sum.to_array();
+        let [f_along, f_across] = sum.to_array();
+        if self.no_ball_in_defect(o) {
+            return from_cage_frame(o, f_along, f_across);
+        }
+        let [f_along, f_across] = self.defect_correction(o, along, across, [f_along, f_across]);
+        from_cage_frame(o, f_along, f_across)
+    }
+
+    /// The cage-frame force `healthy` \[N\] corrected for the balls inside the defect, with
+    /// the ring at (along, across) \[m\] in the cage frame: seldom needed, so kept out of
+    /// [`Self::contact_force`] (its registers and stack).
+    #[inline(never)]
+    fn defect_correction(
+        &self,
+        o: &Orientation,
+        along: f64,
+        across: f64,
+        healthy: [f64; 2],
+    ) -> [f64; 2] {
+        let (k, clearance) = (self.stiffness, self.params.radial_clearance);
+        let [mut f_along, mut f_across] = healthy;
         self.for_each_defect_ball(o, |i, h| {
             let [oc, os] = self.direction[i].to_array();
             let healthy = (along * oc + across * os - clearance).max(0.0);
@@ -548,12 +568,12 @@ impl BearingModel {
             f_along += dq * oc;
             f_across += dq * os;
         });
-        from_cage_frame(o, f_along, f_across)
+        [f_along, f_across]
     }
 
     /// [`Self::contact_force`] with every ball at its own, slipped angle: each ball's
     /// direction and defect phase from the knot segment.
-    #[inline]
+    #[inline(always)]
     pub fn contact_force_slipping(
         &self,
         o: &Orientation,

@@ -148,14 +148,13 @@ impl<'a> StepSystem<'a> {
 
     /// Orientation at time t: the start orientation rotated by ω τ and ω_c τ (τ = t − t0),
     /// by series when the increments are small, else computed afresh.
-    #[inline]
+    #[inline(always)]
     pub fn orientation(&self, t: f64) -> Orientation {
         let tau = t - self.start_time;
         let shaft_step = self.inputs.shaft_speed * tau;
         let cage_step = self.cage_speed * tau;
         if shaft_step.abs() > SERIES_LIMIT || cage_step.abs() > SERIES_LIMIT {
-            let (shaft, cage) = self.angles(t);
-            return self.model.orientation(shaft, cage);
+            return self.orientation_afresh(t);
         }
         let o = &self.start_orientation;
         let (sin, cos) = small_angles_sin_cos(f64x2::new([cage_step, shaft_step]));
@@ -183,6 +182,13 @@ impl<'a> StepSystem<'a> {
             shaft_sin: o.shaft_sin * cs + o.shaft_cos * ss,
             defect_delta: delta,
         }
+    }
+
+    /// [`Self::orientation`] computed directly from the angles at t: seldom, so out of line.
+    #[inline(never)]
+    fn orientation_afresh(&self, t: f64) -> Orientation {
+        let (shaft, cage) = self.angles(t);
+        self.model.orientation(shaft, cage)
     }
 
     /// Start time of the step \[s\].
@@ -359,6 +365,22 @@ impl<'a> StepSystem<'a> {
         ]
     }
 
+    /// [`SecondOrderSystem::acceleration`] with every ball at its cage position.
+    #[inline(never)]
+    fn rigid_acceleration(&self, t: f64, q: &[f64; 2], v: &[f64; 2]) -> [f64; 2] {
+        let o = self.orientation(t);
+        let contact = self.model.contact_force(&o, q[0], q[1]);
+        self.acceleration_from(self.applied_force(&o), contact, v)
+    }
+
+    /// [`SecondOrderSystem::acceleration`] with the balls slipping.
+    #[inline(never)]
+    fn slipping_acceleration(&self, t: f64, q: &[f64; 2], v: &[f64; 2]) -> [f64; 2] {
+        let o = self.orientation(t);
+        let contact = self.contact_force(&o, t, q[0], q[1]);
+        self.acceleration_from(self.applied_force(&o), contact, v)
+    }
+
     /// Acceleration and contact state at time t.
     pub fn evaluate(&self, t: f64, q: &[f64; 2], v: &[f64; 2]) -> ([f64; 2], ContactState) {
         let o = self.orientation(t);
@@ -383,9 +405,11 @@ impl StepSystem<'_> {
 impl SecondOrderSystem<2> for StepSystem<'_> {
     #[inline]
     fn acceleration(&self, t: f64, q: &[f64; 2], v: &[f64; 2]) -> [f64; 2] {
-        let o = self.orientation(t);
-        let contact = self.contact_force(&o, t, q[0], q[1]);
-        self.acceleration_from(self.applied_force(&o), contact, v)
+        // One function per contact model, each with its orientation and contact force inlined.
+        match self.slip {
+            None => self.rigid_acceleration(t, q, v),
+            Some(_) => self.slipping_acceleration(t, q, v),
+        }
     }
 
     fn acceleration_jacobian(&self, t: f64, q: &[f64; 2], _v: &[f64; 2]) -> Jacobian<2> {
