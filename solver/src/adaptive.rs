@@ -200,36 +200,39 @@ impl StageWeights for [(usize, f64)] {
     }
 }
 
-/// Σ_j w_j k_j over the (w_j, k_j) of `terms`, each component's sum in their order from +0, as
-/// a scalar loop per component would give it bit for bit, but two components to a vector
-/// register (`wide::f64x2`: a lane's multiply and add are the scalar ones), where LLVM had kept
-/// about half of these sums scalar.
+/// Σ_j w_j k_j over the (w_j, k_j) of `terms`, positions and velocities by [`lane_sums`].
 #[inline(always)]
 fn weighted_sums<'k, const N: usize>(
     terms: impl Iterator<Item = (f64, &'k Derivative<N>)> + Clone,
 ) -> Derivative<N> {
+    MotionState {
+        q: lane_sums(terms.clone().map(|(w, k)| (w, &k.q))),
+        v: lane_sums(terms.map(|(w, k)| (w, &k.v))),
+    }
+}
+
+/// Σ_j w_j x_j over the (w_j, x_j) of `terms`, each component's sum in their order from +0, as
+/// a scalar loop per component would give it bit for bit, but two components to a vector
+/// register (`wide::f64x2`: a lane's multiply and add are the scalar ones), where LLVM had kept
+/// about half of these sums scalar.
+#[inline(always)]
+pub(super) fn lane_sums<'x, const N: usize>(
+    terms: impl Iterator<Item = (f64, &'x [f64; N])> + Clone,
+) -> [f64; N] {
     use wide::f64x2;
-    let mut out = MotionState {
-        q: [0.0; N],
-        v: [0.0; N],
-    };
-    let pair = |x: &[f64; N], i: usize| f64x2::new([x[i], x[i + 1]]);
+    let mut out = [0.0; N];
     let mut i = 0;
     while i + 1 < N {
-        let (mut q, mut v) = (f64x2::ZERO, f64x2::ZERO);
-        for (w, kj) in terms.clone() {
-            let w = f64x2::splat(w);
-            q += w * pair(&kj.q, i);
-            v += w * pair(&kj.v, i);
+        let mut sum = f64x2::ZERO;
+        for (w, x) in terms.clone() {
+            sum += f64x2::splat(w) * f64x2::new([x[i], x[i + 1]]);
         }
-        out.q[i..i + 2].copy_from_slice(&q.to_array());
-        out.v[i..i + 2].copy_from_slice(&v.to_array());
+        out[i..i + 2].copy_from_slice(&sum.to_array());
         i += 2;
     }
     if i < N {
-        for (w, kj) in terms {
-            out.q[i] += w * kj.q[i];
-            out.v[i] += w * kj.v[i];
+        for (w, x) in terms {
+            out[i] += w * x[i];
         }
     }
     out
