@@ -186,6 +186,7 @@ fn main() {
     for method in [
         AdaptiveMethod::DormandPrince5,
         AdaptiveMethod::DormandPrince853,
+        AdaptiveMethod::PerRegime,
     ] {
         report("native case 1", paper, Inputs::default(), method, 5.0);
         report("native hard case", paper, hard, method, 20.0);

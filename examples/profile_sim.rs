@@ -2,9 +2,10 @@
 //! docs/PERFORMANCE.md's profile): `valgrind --tool=callgrind target/release/examples/profile_sim`
 //! after `cargo build --release --example profile_sim`.
 //!
-//! `profile_sim [hard|healthy] [housing] [slip] [dp5|dp853] [hash]`: case 1 (or 15,500 rpm with
-//! W = 2 mm, or 15,500 rpm without a defect), optionally with the housing (E3 parameters) and
-//! slip 0.01, with the default method (or Dormand–Prince 5(4) / 8(5,3) landing on every point).
+//! `profile_sim [hard|healthy] [housing] [slip] [dp5|dp853|dp] [TOLERANCE] [hash]`: case 1 (or
+//! 15,500 rpm with W = 2 mm, or 15,500 rpm without a defect), optionally with the housing (E3
+//! parameters) and slip 0.01, with the default method (or Dormand–Prince 5(4) / 8(5,3) landing on
+//! every point, or the per-regime Dormand–Prince pairs) at the default tolerance (or TOLERANCE).
 //! Prints the solver's counters; with `hash` also a hash of the bits of all outputs at the 12,001
 //! points (equal hashes before and after a change show that it moved no output bit; left out of
 //! the profiled run by default, since hashing costs about 8 % of case 1's instructions).
@@ -25,6 +26,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         AdaptiveMethod::DormandPrince5
     } else if has("dp853") {
         AdaptiveMethod::DormandPrince853
+    } else if has("dp") {
+        AdaptiveMethod::PerRegime
     } else {
         SimulationSettings::default().adaptive_method
     };
@@ -51,9 +54,15 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         slip: if has("slip") { 0.01 } else { 0.0 },
         ..BearingParams::default()
     };
+    let defaults = SimulationSettings::default();
+    let tolerance = args
+        .iter()
+        .find_map(|a| a.parse::<f64>().ok())
+        .unwrap_or(defaults.tolerance);
     let settings = SimulationSettings {
         adaptive_method: method,
-        ..Default::default()
+        tolerance,
+        ..defaults
     };
     let mut sim = Simulation::new(params, inputs, settings, 0.0)?;
     let outputs = run_sampled(&mut sim, 1.0 / CWRU_SAMPLE_RATE, 12_000, |_| inputs)?;

@@ -12,8 +12,10 @@
 use serde::{Deserialize, Serialize};
 use wide::f64x2;
 
-use super::adaptive::{is_finite, AdaptiveSettings, Derivative, ErrorScale, StepStart, Tableau};
-use super::control::{check_step_size, toward, StepSizer, LOG_ERROR_FLOOR};
+use super::adaptive::{
+    is_finite, AdaptiveSettings, Derivative, ErrorScale, StepStart, Tableau, Trial,
+};
+use super::control::{check_step_size, toward, Control, StepSizer, LOG_ERROR_FLOOR};
 use super::{spend_step, MotionState, SecondOrderSystem, SolverError, SolverStats};
 
 /// One accepted step \[t0, t1\]: the state and the acceleration at both ends.
@@ -109,6 +111,34 @@ fn hermite_weights(s: f64) -> ([f64; 6], [f64; 6]) {
     (position, velocity)
 }
 
+/// A step method of [`Crossing`]: an embedded Runge–Kutta pair ([`Tableau`]) or a
+/// Runge–Kutta–Nyström one ([`crate::nystrom::Nystrom`]).
+pub trait StepPair: Clone + Copy + std::fmt::Debug + PartialEq + Default + 'static {
+    /// The step-size controller's constants.
+    const CONTROL: Control;
+
+    /// One trial step; `f` evaluates the derivative (and counts); `damping_rate` is the
+    /// system's [`SecondOrderSystem::uniform_damping_rate`] (NaN if none), which only the
+    /// Nyström pairs use.
+    fn attempt<const N: usize>(
+        f: &mut impl FnMut(f64, &MotionState<N>) -> Derivative<N>,
+        start: &StepStart<N>,
+        damping_rate: f64,
+    ) -> Trial<N>;
+}
+
+impl<T: Tableau> StepPair for T {
+    const CONTROL: Control = T::CONTROL;
+
+    fn attempt<const N: usize>(
+        f: &mut impl FnMut(f64, &MotionState<N>) -> Derivative<N>,
+        start: &StepStart<N>,
+        _damping_rate: f64,
+    ) -> Trial<N> {
+        <T as Tableau>::attempt(f, start)
+    }
+}
+
 /// One method's step-size controller state.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Controller {
@@ -170,7 +200,7 @@ pub type StatePoint<'a, const N: usize> = (f64, &'a MotionState<N>, &'a Derivati
 /// [`Landings`] gives as high-order ones, `R` on the low-order ones.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(bound = "")]
-pub struct Crossing<const N: usize, S: Tableau, R: Tableau> {
+pub struct Crossing<const N: usize, S: StepPair, R: StepPair> {
     /// Tolerances and limits.
     pub settings: AdaptiveSettings,
     /// Carried state.
@@ -181,13 +211,24 @@ pub struct Crossing<const N: usize, S: Tableau, R: Tableau> {
     method: std::marker::PhantomData<(S, R)>,
 }
 
-impl<const N: usize, S: Tableau, R: Tableau> Crossing<N, S, R> {
+impl<const N: usize, S: StepPair, R: StepPair> Crossing<N, S, R> {
     /// A fresh integrator.
     pub fn new(settings: AdaptiveSettings) -> Self {
         Self {
             settings,
             memory: CrossingMemory::default(),
             stats: SolverStats::default(),
+            method: std::marker::PhantomData,
+        }
+    }
+
+    /// The same settings, memory and counters with other pairs (the memory does not depend on
+    /// the pairs).
+    pub fn with_pairs<A: StepPair, B: StepPair>(&self) -> Crossing<N, A, B> {
+        Crossing {
+            settings: self.settings,
+            memory: self.memory,
+            stats: self.stats,
             method: std::marker::PhantomData,
         }
     }
@@ -248,6 +289,7 @@ impl<const N: usize, S: Tableau, R: Tableau> Crossing<N, S, R> {
             return Err(SolverError::NonFinite { time_reached: t });
         }
         let weights: [(f64, f64); N] = std::array::from_fn(|k| system.tolerance_weights(k));
+        let damping_rate = system.uniform_damping_rate().unwrap_or(f64::NAN);
         let mut piece = landings.next_after(t);
         let mut h = self.controller(piece.rough).next_step;
         if h.is_nan() || h <= 0.0 {
@@ -302,9 +344,9 @@ impl<const N: usize, S: Tableau, R: Tableau> Crossing<N, S, R> {
                 scale: &scale,
             };
             let trial = if piece.low_order {
-                R::attempt(&mut f, &start)
+                R::attempt(&mut f, &start, damping_rate)
             } else {
-                S::attempt(&mut f, &start)
+                S::attempt(&mut f, &start, damping_rate)
             };
             self.stats.rhs_evaluations += evaluations;
             let landed_from = landing.then_some(proposal);

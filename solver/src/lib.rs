@@ -13,6 +13,7 @@ pub mod crossing;
 pub mod dop853;
 pub mod dopri5;
 pub mod newmark;
+pub mod nystrom;
 
 pub use adaptive::{Adaptive, AdaptiveMemory, AdaptiveSettings, DormandPrince, DormandPrince853};
 pub use newmark::Newmark;
@@ -35,6 +36,13 @@ pub trait SecondOrderSystem<const N: usize> {
     #[inline(always)]
     fn tolerance_weights(&self, _k: usize) -> (f64, f64) {
         (1.0, 1.0)
+    }
+
+    /// α \[1/s\] if the damping is uniform and scalar: f(t, q, v) = f(t, q, 0) − 2α v in every
+    /// component. The Runge–Kutta–Nyström pairs ([`nystrom`]) need it. None by default.
+    #[inline(always)]
+    fn uniform_damping_rate(&self) -> Option<f64> {
+        None
     }
 }
 

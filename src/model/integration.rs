@@ -38,7 +38,7 @@ impl<const N: usize> SolverState<N> {
                 AdaptiveMethod::DormandPrince853 => {
                     SolverState::Adaptive853(DormandPrince853::new(settings.adaptive()))
                 }
-                AdaptiveMethod::PerRegime => {
+                AdaptiveMethod::PerRegime | AdaptiveMethod::Nystrom => {
                     SolverState::PerRegime(RegimeSolver::new(settings, displacement_scale))
                 }
             },
@@ -78,7 +78,10 @@ impl<const N: usize> SolverState<N> {
                     && memory_is_sane(&dp.memory)
             }
             (SolverState::PerRegime(r), SolverKind::Adaptive) => {
-                settings.adaptive_method == AdaptiveMethod::PerRegime && r.matches(settings, time)
+                matches!(
+                    settings.adaptive_method,
+                    AdaptiveMethod::PerRegime | AdaptiveMethod::Nystrom
+                ) && r.matches(settings, time)
             }
             (SolverState::Newmark(nm), SolverKind::Newmark) => nm.step == settings.newmark_step,
             _ => false,

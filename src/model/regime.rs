@@ -1,19 +1,21 @@
-//! The per-regime adaptive method's glue ([`AdaptiveMethod::PerRegime`]): Dormand–Prince 8(5,3)
-//! between defect passes, where the solution is smooth, and 5(4) across them (the defect events
-//! bracket each pass exactly), with steps that cross communication points
-//! ([`crate::solver::crossing`]). Its error norm balances position against velocity through the
-//! contact resonance ([`balanced_displacement_scale`]).
-//!
-//! [`AdaptiveMethod::PerRegime`]: super::AdaptiveMethod::PerRegime
+//! The per-regime adaptive methods' glue ([`AdaptiveMethod::Nystrom`], the default, and
+//! [`AdaptiveMethod::PerRegime`]): a high-order pair between defect passes, where the solution is
+//! smooth, and a low-order one across them (the defect events bracket each pass exactly), with
+//! steps that cross communication points ([`crate::solver::crossing`]). The pairs are the
+//! Runge–Kutta–Nyström 8(6) and 6(4) on the ring's equation with its uniform damping removed
+//! ([`crate::solver::nystrom`]), or Dormand–Prince 8(5,3) and 5(4); a system without uniform
+//! damping (the housing) takes the Dormand–Prince pairs either way. The error norm balances
+//! position against velocity through the contact resonance ([`balanced_displacement_scale`]).
 
 use serde::{Deserialize, Serialize};
 
 use super::contact_events::ContactGeometry;
 use super::defect::MergedEvents;
 use super::dynamics::{BearingModel, StepSystem};
-use super::settings::{SimulationSettings, DISPLACEMENT_SCALE, VELOCITY_SCALE};
-use crate::solver::adaptive::{Dop853, Dopri5};
-use crate::solver::crossing::{Controller, Crossing, Landings, Piece, StatePoint};
+use super::settings::{AdaptiveMethod, SimulationSettings, DISPLACEMENT_SCALE, VELOCITY_SCALE};
+use crate::solver::adaptive::{AdaptiveSettings, Dop853, Dopri5};
+use crate::solver::crossing::{Controller, Crossing, CrossingMemory, Landings, Piece, StatePoint};
+use crate::solver::nystrom::{Nystrom, Rkn6, Rkn8};
 use crate::solver::{MotionState, SecondOrderSystem, SolverError, SolverStats};
 
 /// A predicted contact change this early in a step (as a fraction of it) is where the last step
@@ -23,11 +25,13 @@ const KINK_MARGIN: f64 = 0.01;
 /// How far a step may reach past the requested communication point, in communication steps.
 const LOOKAHEAD_STEPS: f64 = 2.0;
 
-/// Shortest time between defect passes \[s\] for which the high-order pair integrates the
+/// Shortest time between defect passes \[s\] for which Dormand–Prince 8(5,3) integrates the
 /// smooth stretches: it takes steps of ~0.1 ms on the 1.3 kHz ringing, and a stretch of a few
 /// steps only pays its rejections at the passes' aftermath. 15,500 rpm with W = 2 mm has 0.58 ms
 /// between passes: Dormand–Prince 5(4) throughout costs 10 % fewer instructions there (316 M
-/// against 352 M per simulated second, about as many evaluations).
+/// against 352 M per simulated second, about as many evaluations). The Nyström 8(6) pair pays
+/// even there (257,556 evaluations against 271,111 with 6(4) throughout, and fewer rejections),
+/// so it has no such limit.
 const SHORTEST_SMOOTH_STRETCH: f64 = 1e-3;
 
 /// Displacement scale \[m\] of the per-regime method's error norm: the velocity scale over the
@@ -52,11 +56,78 @@ pub(super) fn balanced_displacement_scale(model: &BearingModel, load: [f64; 2]) 
     }
 }
 
+/// The pairs of the per-regime integrator: high-order between the passes, low-order across them.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(bound = "")]
+enum Pairs<const N: usize> {
+    /// Dormand–Prince 8(5,3) and 5(4) ([`AdaptiveMethod::PerRegime`]).
+    DormandPrince(Crossing<N, Dop853, Dopri5>),
+    /// Runge–Kutta–Nyström 8(6) and 6(4) ([`AdaptiveMethod::Nystrom`]), for a system with
+    /// uniform damping.
+    Nystrom(Crossing<N, Nystrom<Rkn8>, Nystrom<Rkn6>>),
+}
+
+impl<const N: usize> Pairs<N> {
+    fn settings(&self) -> &AdaptiveSettings {
+        match self {
+            Pairs::DormandPrince(c) => &c.settings,
+            Pairs::Nystrom(c) => &c.settings,
+        }
+    }
+
+    fn memory(&self) -> &CrossingMemory<N> {
+        match self {
+            Pairs::DormandPrince(c) => &c.memory,
+            Pairs::Nystrom(c) => &c.memory,
+        }
+    }
+
+    fn stats(&self) -> SolverStats {
+        match self {
+            Pairs::DormandPrince(c) => c.stats,
+            Pairs::Nystrom(c) => c.stats,
+        }
+    }
+
+    /// Shortest time between passes for which the high-order pair integrates between them \[s\].
+    fn shortest_smooth_stretch(&self) -> f64 {
+        match self {
+            Pairs::DormandPrince(_) => SHORTEST_SMOOTH_STRETCH,
+            Pairs::Nystrom(_) => 0.0,
+        }
+    }
+
+    /// See [`Crossing::covered`].
+    fn covered(&self, t_now: f64, t_end: f64) -> Option<MotionState<N>> {
+        match self {
+            Pairs::DormandPrince(c) => c.covered(t_now, t_end),
+            Pairs::Nystrom(c) => c.covered(t_now, t_end),
+        }
+    }
+
+    fn restart(&mut self) {
+        match self {
+            Pairs::DormandPrince(c) => c.restart(),
+            Pairs::Nystrom(c) => c.restart(),
+        }
+    }
+
+    /// The Nyström pairs need uniform damping; a system without it (the housing's) continues
+    /// with the Dormand–Prince pairs from the same memory.
+    fn suit<S: SecondOrderSystem<N>>(&mut self, system: &S) {
+        if let Pairs::Nystrom(c) = self {
+            if system.uniform_damping_rate().is_none() {
+                *self = Pairs::DormandPrince(c.with_pairs());
+            }
+        }
+    }
+}
+
 /// The per-regime integrator, its error scale and its landing policy.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(bound = "")]
 pub(super) struct RegimeSolver<const N: usize> {
-    solver: Crossing<N, Dop853, Dopri5>,
+    solver: Pairs<N>,
     /// See [`balanced_displacement_scale`] \[m\].
     displacement_scale: f64,
     /// The inputs changed since the last communication step: land exactly on the next point.
@@ -67,8 +138,13 @@ pub(super) struct RegimeSolver<const N: usize> {
 
 impl<const N: usize> RegimeSolver<N> {
     pub(super) fn new(settings: &SimulationSettings, displacement_scale: f64) -> Self {
+        let adaptive = settings.adaptive_with(displacement_scale);
+        let solver = match settings.adaptive_method {
+            AdaptiveMethod::Nystrom => Pairs::Nystrom(Crossing::new(adaptive)),
+            _ => Pairs::DormandPrince(Crossing::new(adaptive)),
+        };
         Self {
-            solver: Crossing::new(settings.adaptive_with(displacement_scale)),
+            solver,
             displacement_scale,
             land_next: false,
         }
@@ -81,7 +157,7 @@ impl<const N: usize> RegimeSolver<N> {
     }
 
     pub(super) fn stats(&self) -> SolverStats {
-        self.solver.stats
+        self.solver.stats()
     }
 
     /// Whether a restored state fits its settings and the current time.
@@ -92,7 +168,11 @@ impl<const N: usize> RegimeSolver<N> {
                 && c.log_previous_error.is_finite()
                 && c.log_previous_error <= 0.0
         };
-        let m = &self.solver.memory;
+        let pairs_ok = match self.solver {
+            Pairs::DormandPrince(_) => true,
+            Pairs::Nystrom(_) => settings.adaptive_method == AdaptiveMethod::Nystrom,
+        };
+        let m = self.solver.memory();
         let segment_ok = m.segment.map_or(true, |s| {
             let values = [s.t0, s.t1]
                 .into_iter()
@@ -106,7 +186,8 @@ impl<const N: usize> RegimeSolver<N> {
         });
         self.displacement_scale > 0.0
             && self.displacement_scale <= DISPLACEMENT_SCALE
-            && self.solver.settings == settings.adaptive_with(self.displacement_scale)
+            && pairs_ok
+            && *self.solver.settings() == settings.adaptive_with(self.displacement_scale)
             && controller_ok(&m.smooth)
             && controller_ok(&m.rough)
             && segment_ok
@@ -126,7 +207,14 @@ impl<const N: usize> RegimeSolver<N> {
         crossing: bool,
         budget: &mut u64,
     ) -> Result<(), SolverError> {
+        self.solver.suit(system);
         let t_now = bearing.start_time();
+        // A point the last step covers needs neither the defect events nor the landings.
+        if let Some(state) = self.solver.covered(t_now, t_end) {
+            *motion = state;
+            self.land_next = false;
+            return Ok(());
+        }
         let span = t_end - t_now;
         let horizon = if crossing && !self.land_next {
             // Past the end of the slip segment (a knot, at t_end or later) the system is
@@ -166,7 +254,7 @@ impl<const N: usize> RegimeSolver<N> {
         };
         if result.is_err() {
             // The state at the time reached is the end of the last accepted step.
-            if let Some(segment) = self.solver.memory.segment {
+            if let Some(segment) = self.solver.memory().segment {
                 *motion = segment.y1;
             }
             self.solver.restart();
@@ -201,12 +289,15 @@ impl<const N: usize> RegimeSolver<N> {
             pending: None,
             horizon,
             sliver,
-            all_rough: bearing.time_between_passes() < SHORTEST_SMOOTH_STRETCH,
+            all_rough: bearing.time_between_passes() < self.solver.shortest_smooth_stretch(),
             contacts: None,
         };
-        *motion = self
-            .solver
-            .advance(system, t_now, motion, t_end, &mut landings, budget)?;
+        *motion = match &mut self.solver {
+            Pairs::DormandPrince(c) => {
+                c.advance(system, t_now, motion, t_end, &mut landings, budget)
+            }
+            Pairs::Nystrom(c) => c.advance(system, t_now, motion, t_end, &mut landings, budget),
+        }?;
         Ok(())
     }
 }

@@ -30,13 +30,18 @@ pub enum AdaptiveMethod {
     /// rejects about 40 % of its steps and comes near the 1e-3 accuracy limit: the impacts of a
     /// wide defect are too rough for an eighth-order method (docs/PERFORMANCE.md).
     DormandPrince853,
-    /// Per regime, the default: Dormand–Prince 8(5,3) between defect passes, where the solution
-    /// is smooth, and 5(4) across them, with steps that cross communication points (the state at
-    /// a point is interpolated from the step that covers it) and an error norm balanced through
-    /// the contact resonance (`regime.rs`); a retry after a rejected step ends at the predicted
-    /// ball contact change (`contact_events.rs`). The counts: docs/PERFORMANCE.md.
-    #[default]
+    /// Per regime: Dormand–Prince 8(5,3) between defect passes, where the solution is smooth,
+    /// and 5(4) across them, with steps that cross communication points (the state at a point is
+    /// interpolated from the step that covers it) and an error norm balanced through the contact
+    /// resonance (`regime.rs`); a retry after a rejected step ends at the predicted ball contact
+    /// change (`contact_events.rs`). The counts: docs/PERFORMANCE.md.
     PerRegime,
+    /// Per regime as [`Self::PerRegime`], with Runge–Kutta–Nyström pairs (RKN8(6) between the
+    /// passes, RKN6(4) across them) on the damping-free form of the ring's equation
+    /// (`solver/src/nystrom.rs`), the default; the housing model, whose damping is not uniform,
+    /// keeps the Dormand–Prince pairs. The counts: docs/PERFORMANCE.md.
+    #[default]
+    Nystrom,
 }
 
 /// How the simulation is integrated. All in one `Copy` struct; defaults in one place.
@@ -61,7 +66,7 @@ impl Default for SimulationSettings {
     fn default() -> Self {
         Self {
             solver: SolverKind::Adaptive,
-            adaptive_method: AdaptiveMethod::PerRegime,
+            adaptive_method: AdaptiveMethod::Nystrom,
             tolerance: 1e-6,
             newmark_step: 1e-6,
             start_at_equilibrium: true,

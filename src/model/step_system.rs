@@ -412,6 +412,12 @@ impl SecondOrderSystem<2> for StepSystem<'_> {
         }
     }
 
+    /// C/(2M): the damping acts on the ring's velocity alone ([`Self::acceleration_from`]).
+    #[inline(always)]
+    fn uniform_damping_rate(&self) -> Option<f64> {
+        Some(0.5 * self.model.params().damping * self.inverse_mass)
+    }
+
     fn acceleration_jacobian(&self, t: f64, q: &[f64; 2], _v: &[f64; 2]) -> Jacobian<2> {
         let (_, kt) =
             self.model
@@ -428,6 +434,20 @@ impl SecondOrderSystem<2> for StepSystem<'_> {
 mod tests {
     use super::*;
     use crate::model::BearingParams;
+    use crate::solver::nystrom::damping_is_uniform;
+
+    #[test]
+    fn the_damping_is_uniform_at_c_over_2m() {
+        let m = BearingModel::new(BearingParams::default(), 1e-3).unwrap();
+        let sys = StepSystem::new(&m, Inputs::default(), 0.0, 0.3, 0.1);
+        assert_eq!(sys.uniform_damping_rate(), Some(100.0));
+        for (q, v) in [
+            ([2e-6, -3e-5], [0.01, -0.02]),
+            ([-1e-5, -4e-5], [-0.3, 0.2]),
+        ] {
+            assert!(damping_is_uniform(&sys, 1e-4, &q, &v, 1e-12));
+        }
+    }
     /// `z` balls slipping by `slip` of their spacing, the defect at `location`.
     fn slipping_bearing(z: u32, location: DefectLocation, slip: f64) -> BearingParams {
         BearingParams {

@@ -39,6 +39,7 @@ fn adaptive_default_tolerance_meets_the_accuracy_target_on_all_cases() {
         AdaptiveMethod::DormandPrince5,
         AdaptiveMethod::DormandPrince853,
         AdaptiveMethod::PerRegime,
+        AdaptiveMethod::Nystrom,
     ] {
         let mut report = String::new();
         let mut worst: f64 = 0.0;
