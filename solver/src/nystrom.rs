@@ -16,7 +16,7 @@
 //! Nyström formulae", IMA J. Numer. Anal. 7 (1987) 235–250 (RKN8(6)9), and J. R. Dormand and
 //! P. J. Prince, "Runge–Kutta–Nyström triples", Comput. Math. Appl. 13 (1987) 937–949 (RKN6(4)6).
 
-use super::adaptive::{nonzero_count, nonzero_terms, Derivative, StepStart, Trial};
+use super::adaptive::{lane_sums, nonzero_count, nonzero_terms, Derivative, StepStart, Trial};
 use super::control::Control;
 use super::crossing::StepPair;
 use super::{MotionState, SecondOrderSystem};
@@ -120,23 +120,14 @@ trait Weights {
 impl Weights for [f64] {
     #[inline(always)]
     fn combine<const N: usize>(&self, force: &[[f64; N]; MAX_STAGES]) -> [f64; N] {
-        std::array::from_fn(|i| {
-            self.iter()
-                .zip(force)
-                .map(|(w, fj)| w * fj[i])
-                .fold(0.0, |s, x| s + x)
-        })
+        lane_sums(self.iter().copied().zip(force))
     }
 }
 
 impl Weights for [(usize, f64)] {
     #[inline(always)]
     fn combine<const N: usize>(&self, force: &[[f64; N]; MAX_STAGES]) -> [f64; N] {
-        std::array::from_fn(|i| {
-            self.iter()
-                .map(|&(j, w)| w * force[j][i])
-                .fold(0.0, |s, x| s + x)
-        })
+        lane_sums(self.iter().map(|&(j, w)| (w, &force[j])))
     }
 }
 
