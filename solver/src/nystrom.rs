@@ -20,6 +20,7 @@ use super::adaptive::{lane_sums, nonzero_count, nonzero_terms, Derivative, StepS
 use super::control::Control;
 use super::crossing::StepPair;
 use super::{MotionState, SecondOrderSystem};
+use wide::f64x2;
 
 /// Most stages of a pair here.
 const MAX_STAGES: usize = 9;
@@ -414,16 +415,22 @@ fn exp_pair(x: f64) -> (f64, f64) {
     if x.abs() > 0.125 {
         return ((-x).exp(), x.exp());
     }
-    let x2 = x * x;
-    // Even part Σ x^2k/(2k)!, odd part x Σ x^2k/(2k+1)!, k = 0..=5 and 0..=4.
-    let even = 1.0
-        + x2 * (1.0 / 2.0
-            + x2 * (1.0 / 24.0
-                + x2 * (1.0 / 720.0 + x2 * (1.0 / 40_320.0 + x2 * (1.0 / 3_628_800.0)))));
-    let odd = x
-        * (1.0
-            + x2 * (1.0 / 6.0
-                + x2 * (1.0 / 120.0 + x2 * (1.0 / 5_040.0 + x2 * (1.0 / 362_880.0)))));
+    // Even part Σ x^2k/(2k)!, odd part x Σ x^2k/(2k+1)!, k = 0..=5 and 0..=4, by Horner in x²
+    // in the two lanes of one vector register (the odd lane's first step, from 0, gives its
+    // first coefficient exactly: the same operations as each series alone).
+    let x2 = f64x2::splat(x * x);
+    let mut series = f64x2::new([1.0 / 3_628_800.0, 0.0]);
+    for (even, odd) in [
+        (1.0 / 40_320.0, 1.0 / 362_880.0),
+        (1.0 / 720.0, 1.0 / 5_040.0),
+        (1.0 / 24.0, 1.0 / 120.0),
+        (1.0 / 2.0, 1.0 / 6.0),
+        (1.0, 1.0),
+    ] {
+        series = f64x2::new([even, odd]) + x2 * series;
+    }
+    let [even, odd] = series.to_array();
+    let odd = x * odd;
     (even - odd, even + odd)
 }
 
