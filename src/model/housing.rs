@@ -122,6 +122,25 @@ impl<'a> HousingSystem<'a> {
         [ax, ay, axp, ayp, az]
     }
 
+    /// [`SecondOrderSystem::acceleration`], the balls slipping or not: one function for each,
+    /// the orientation and the contact force inlined.
+    #[inline(never)]
+    fn acceleration_of<const SLIPPING: bool>(
+        &self,
+        t: f64,
+        q: &[f64; HOUSING_DOF],
+        v: &[f64; HOUSING_DOF],
+    ) -> [f64; HOUSING_DOF] {
+        let o = self.bearing.orientation(t);
+        let (x, y) = (q[0] - q[2], q[1] - q[3]);
+        let contact = if SLIPPING {
+            self.bearing.contact_force(&o, t, x, y)
+        } else {
+            self.bearing.model().contact_force(&o, x, y)
+        };
+        self.accelerations(self.bearing.applied_force(&o), contact, q, v)
+    }
+
     /// Accelerations and the contact state at time t.
     pub fn evaluate(
         &self,
@@ -129,7 +148,7 @@ impl<'a> HousingSystem<'a> {
         state: &MotionState<HOUSING_DOF>,
     ) -> ([f64; HOUSING_DOF], super::dynamics::ContactState) {
         let (q, v) = (&state.q, &state.v);
-        let o = self.bearing.orientation(t);
+        let o = self.bearing.orientation_at(t);
         let contact = self.bearing.model().contact_state(
             &o,
             self.bearing.slip_at(t),
@@ -151,9 +170,11 @@ impl SecondOrderSystem<HOUSING_DOF> for HousingSystem<'_> {
         q: &[f64; HOUSING_DOF],
         v: &[f64; HOUSING_DOF],
     ) -> [f64; HOUSING_DOF] {
-        let o = self.bearing.orientation(t);
-        let contact = self.bearing.contact_force(&o, t, q[0] - q[2], q[1] - q[3]);
-        self.accelerations(self.bearing.applied_force(&o), contact, q, v)
+        // One function per contact model, as the bearing's own system does.
+        match self.bearing.slip() {
+            None => self.acceleration_of::<false>(t, q, v),
+            Some(_) => self.acceleration_of::<true>(t, q, v),
+        }
     }
 
     fn acceleration_jacobian(

@@ -184,6 +184,37 @@ impl<'a> StepSystem<'a> {
         }
     }
 
+    /// [`Self::orientation`] for the outputs, evaluated at the start: there the start's own
+    /// orientation, which is what the series gives bit for bit (it turns by sin 0 = ±0 and
+    /// cos 0 = 1, which leave every nonzero cosine and sine as it is, and adds ±0 to a defect
+    /// phase that needs no reduction when strictly inside its period; the speeds finite).
+    #[inline]
+    pub fn orientation_at(&self, t: f64) -> Orientation {
+        let o = &self.start_orientation;
+        // Every cosine and sine in (0, 1] in magnitude (so neither 0 nor NaN).
+        let nonzero = |c: f64, s: f64| {
+            let magnitude = f64x2::new([c, s]).abs();
+            (magnitude.simd_gt(f64x2::ZERO) & magnitude.simd_le(f64x2::ONE)).all()
+        };
+        let unchanged = (self.inputs.shaft_speed - self.cage_speed).is_finite()
+            && nonzero(o.ball_cos, o.ball_sin)
+            && nonzero(o.shaft_cos, o.shaft_sin)
+            && o.defect_delta > 0.0
+            && o.defect_delta < self.model.defect_period();
+        if t == self.start_time && unchanged {
+            *o
+        } else {
+            self.orientation_later(t)
+        }
+    }
+
+    /// [`Self::orientation`] called, not inlined: the branch in [`Self::orientation_at`] is
+    /// then not replaced by computing both sides.
+    #[inline(never)]
+    fn orientation_later(&self, t: f64) -> Orientation {
+        self.orientation(t)
+    }
+
     /// [`Self::orientation`] computed directly from the angles at t: seldom, so out of line.
     #[inline(never)]
     fn orientation_afresh(&self, t: f64) -> Orientation {
@@ -365,25 +396,27 @@ impl<'a> StepSystem<'a> {
         ]
     }
 
-    /// [`SecondOrderSystem::acceleration`] with every ball at its cage position.
+    /// [`SecondOrderSystem::acceleration`], the balls slipping or not: one function for each,
+    /// the orientation and the contact force inlined.
     #[inline(never)]
-    fn rigid_acceleration(&self, t: f64, q: &[f64; 2], v: &[f64; 2]) -> [f64; 2] {
+    fn acceleration_of<const SLIPPING: bool>(
+        &self,
+        t: f64,
+        q: &[f64; 2],
+        v: &[f64; 2],
+    ) -> [f64; 2] {
         let o = self.orientation(t);
-        let contact = self.model.contact_force(&o, q[0], q[1]);
-        self.acceleration_from(self.applied_force(&o), contact, v)
-    }
-
-    /// [`SecondOrderSystem::acceleration`] with the balls slipping.
-    #[inline(never)]
-    fn slipping_acceleration(&self, t: f64, q: &[f64; 2], v: &[f64; 2]) -> [f64; 2] {
-        let o = self.orientation(t);
-        let contact = self.contact_force(&o, t, q[0], q[1]);
+        let contact = if SLIPPING {
+            self.contact_force(&o, t, q[0], q[1])
+        } else {
+            self.model.contact_force(&o, q[0], q[1])
+        };
         self.acceleration_from(self.applied_force(&o), contact, v)
     }
 
     /// Acceleration and contact state at time t.
     pub fn evaluate(&self, t: f64, q: &[f64; 2], v: &[f64; 2]) -> ([f64; 2], ContactState) {
-        let o = self.orientation(t);
+        let o = self.orientation_at(t);
         let contact = self.model.contact_state(&o, self.slip_at(t), q[0], q[1]);
         (
             self.acceleration_from(self.applied_force(&o), contact.force, v),
@@ -407,8 +440,8 @@ impl SecondOrderSystem<2> for StepSystem<'_> {
     fn acceleration(&self, t: f64, q: &[f64; 2], v: &[f64; 2]) -> [f64; 2] {
         // One function per contact model, each with its orientation and contact force inlined.
         match self.slip {
-            None => self.rigid_acceleration(t, q, v),
-            Some(_) => self.slipping_acceleration(t, q, v),
+            None => self.acceleration_of::<false>(t, q, v),
+            Some(_) => self.acceleration_of::<true>(t, q, v),
         }
     }
 
@@ -504,6 +537,41 @@ mod tests {
             reaching > 1000 && candidates < balls / 4,
             "{reaching} reaching, {candidates} candidates of {balls}"
         );
+    }
+
+    #[test]
+    fn the_orientation_at_the_start_is_the_series_one_to_the_bit() {
+        let bits = |o: Orientation| {
+            [
+                o.ball_cos,
+                o.ball_sin,
+                o.shaft_cos,
+                o.shaft_sin,
+                o.defect_delta,
+            ]
+            .map(f64::to_bits)
+        };
+        let mut shortcuts = 0;
+        for location in [
+            DefectLocation::InnerRace,
+            DefectLocation::OuterRace,
+            DefectLocation::Ball,
+        ] {
+            let m = BearingModel::new(slipping_bearing(9, location, 0.0), 1e-3).unwrap();
+            // Angles from zero (a sine of 0, a phase of 0) through a long run's.
+            for (k, shaft_speed) in (0..3000).zip([188.0, -1600.0, 0.0].into_iter().cycle()) {
+                let inputs = Inputs {
+                    shaft_speed,
+                    ..Inputs::default()
+                };
+                let shaft = [0.0, -0.0, 3.7e-3 * k as f64, 1.3e4 + k as f64][k % 4];
+                let sys = StepSystem::new(&m, inputs, 0.5, shaft, 0.4 * shaft);
+                let o = sys.orientation_at(0.5);
+                shortcuts += usize::from(o == sys.start_orientation);
+                assert_eq!(bits(o), bits(sys.orientation(0.5)), "{location:?} {k}");
+            }
+        }
+        assert!(shortcuts > 4000, "{shortcuts}");
     }
 
     #[test]
