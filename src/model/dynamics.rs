@@ -638,13 +638,10 @@ impl BearingModel {
         let (along2, across2) = (f64x2::splat(along), f64x2::splat(across));
         let clearance = f64x2::splat(self.params.radial_clearance);
         let k = f64x2::splat(self.stiffness);
-        let size = along.abs() + across.abs();
-        let margin = 1e-12 * (size + self.params.radial_clearance + self.defect.max_depth);
-        let apart = f64x2::splat(self.params.radial_clearance - size * reach - margin);
+        let apart = self.apart_below(along, across, reach);
         let mut sum = f64x2::ZERO;
         for j in 0..pairs {
-            let nominal = along2 * self.pair_cos[j] + across2 * self.pair_sin[j];
-            if nominal.simd_lt(apart).all() {
+            if self.pair_apart(j, along2, across2, apart) {
                 continue;
             }
             let (oc, os, h) = pair(j);
@@ -660,6 +657,24 @@ impl BearingModel {
             sum += f64x2::new([along_terms[1], across_terms[1]]);
         }
         sum.to_array()
+    }
+
+    /// The bound below which [`Self::pair_apart`] finds a pair's nominal dot products with the
+    /// ring at (along, across) \[m\] in the cage frame, its balls within `reach` \[rad\] of
+    /// their cage positions (see [`Self::sum_slipped_pairs`]).
+    #[inline(always)]
+    pub(super) fn apart_below(&self, along: f64, across: f64, reach: f64) -> f64x2 {
+        let size = along.abs() + across.abs();
+        let margin = 1e-12 * (size + self.params.radial_clearance + self.defect.max_depth);
+        f64x2::splat(self.params.radial_clearance - size * reach - margin)
+    }
+
+    /// Whether both balls of pair j are out of contact wherever they are within the reach
+    /// that `apart` was made for (see [`Self::apart_below`]; NaN is never apart).
+    #[inline(always)]
+    pub(super) fn pair_apart(&self, j: usize, along: f64x2, across: f64x2, apart: f64x2) -> bool {
+        let nominal = along * self.pair_cos[j] + across * self.pair_sin[j];
+        nominal.simd_lt(apart).all()
     }
 
     /// The contact force with or without slip.

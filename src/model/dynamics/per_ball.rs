@@ -6,7 +6,7 @@
 use nalgebra::Matrix2;
 use wide::f64x2;
 
-use super::{BearingModel, Orientation, Slip, SlippedPairs, MAX_BALLS};
+use super::{to_cage_frame, BearingModel, Orientation, Slip, SlippedPairs, MAX_BALLS};
 use crate::model::params::DefectLocation;
 use std::f64::consts::TAU;
 
@@ -132,9 +132,17 @@ impl BearingModel {
             Some((segment, tau)) => {
                 let near = self.balls_near_defect(o, segment.max_deviation);
                 let balls = SlippedPairs::new(self, o, segment, tau, near);
+                // A pair out of contact and away from the defect adds nothing: loads +0 (see
+                // `sum_slipped_pairs`), H 0.
+                let (along, across) = to_cage_frame(o, x, y);
+                let (along2, across2) = (f64x2::splat(along), f64x2::splat(across));
+                let apart = self.apart_below(along, across, segment.max_angle_from_cage(tau));
                 self.sum_ball_pairs(o, x, y, balls.pairs(), |j| {
+                    if (near >> (2 * j)) & 3 == 0 && self.pair_apart(j, along2, across2, apart) {
+                        return None;
+                    }
                     let (oc, os, h) = balls.pair(j);
-                    (oc, os, h.unwrap_or(f64x2::ZERO))
+                    Some((oc, os, h.unwrap_or(f64x2::ZERO)))
                 })
             }
         }
@@ -166,7 +174,7 @@ impl BearingModel {
         if !any_inside {
             return self.sum_ball_pairs(o, x, y, pairs, |j| {
                 let (oc, os) = direction(j);
-                (oc, os, f64x2::ZERO)
+                Some((oc, os, f64x2::ZERO))
             });
         }
         let mut excitation = [f64x2::ZERO; MAX_BALLS / 2];
@@ -175,12 +183,13 @@ impl BearingModel {
         }
         self.sum_ball_pairs(o, x, y, pairs, |j| {
             let (oc, os) = direction(j);
-            (oc, os, excitation[j])
+            Some((oc, os, excitation[j]))
         })
     }
 
     /// The contact state from `pair(j)`: the directions of balls (2j, 2j + 1) relative to ball
-    /// 1's nominal position and their H (see [`Self::nominal_contact_state`]).
+    /// 1's nominal position and their H (see [`Self::nominal_contact_state`]), `None` for a
+    /// pair that changes nothing (no load, no H).
     #[inline(always)]
     fn sum_ball_pairs(
         &self,
@@ -188,7 +197,7 @@ impl BearingModel {
         x: f64,
         y: f64,
         pairs: usize,
-        pair: impl Fn(usize) -> (f64x2, f64x2, f64x2),
+        pair: impl Fn(usize) -> Option<(f64x2, f64x2, f64x2)>,
     ) -> ContactState {
         let (cb, sb) = (f64x2::splat(o.ball_cos), f64x2::splat(o.ball_sin));
         let (x2, y2) = (f64x2::splat(x), f64x2::splat(y));
@@ -197,7 +206,9 @@ impl BearingModel {
         let mut out = ContactState::default();
         let mut force = f64x2::ZERO;
         for j in 0..pairs {
-            let (oc, os, h) = pair(j);
+            let Some((oc, os, h)) = pair(j) else {
+                continue;
+            };
             let c = cb * oc - sb * os;
             let s = sb * oc + cb * os;
             let overlap = x2 * c + y2 * s - clearance - h;
