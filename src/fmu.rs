@@ -314,23 +314,11 @@ impl FmuModel for BearingFmu {
     }
 
     fn calculate_values(&mut self, experiment: &Experiment) -> Result<(), ModelFault> {
-        let balls = self.params.ball_count as usize;
-        let start;
-        let sim = match &self.simulation {
-            Some(sim) => sim,
-            // Initialization mode: the start state the current values give.
-            None => {
-                start = self.start_simulation(experiment)?;
-                &start
-            }
+        let Some(sim) = &self.simulation else {
+            return self.calculate_start_values(experiment);
         };
         self.outputs = sim.outputs();
         self.contact_stiffness = sim.contact_stiffness();
-        // Kept only for the start state, which is not stored; a running simulation computes the
-        // per-ball loads when a host asks for them, not at every step (9 Hertz terms per step).
-        if self.simulation.is_none() {
-            sim.ball_loads(&mut self.ball_loads[..balls]);
-        }
         Ok(())
     }
 
@@ -434,6 +422,22 @@ impl BearingFmu {
         }
         accept(&mut self.simulation, &p, &self.inputs, i)?;
         (self.params, self.inputs, self.settings) = (p, i, s);
+        Ok(())
+    }
+
+    /// [`FmuModel::calculate_values`] in initialization mode: the values of the start state
+    /// the current values give, with its per-ball loads (kept only for the start state, which is
+    /// not stored; a running simulation computes them when a host asks, not at every step).
+    /// Out of line: the start state is a whole `Simulation` on the stack, which the step's
+    /// calculation does not need.
+    #[cold]
+    #[inline(never)]
+    fn calculate_start_values(&mut self, experiment: &Experiment) -> Result<(), ModelFault> {
+        let start = self.start_simulation(experiment)?;
+        self.outputs = start.outputs();
+        self.contact_stiffness = start.contact_stiffness();
+        let balls = self.params.ball_count as usize;
+        start.ball_loads(&mut self.ball_loads[..balls]);
         Ok(())
     }
 

@@ -5,6 +5,8 @@
 //! its limits, a state in which the array is no longer allowed. Each is refused with the
 //! variable or the reference and the limit named, exactly as without the remembered array, and a
 //! valid change reads the new variables. FMI 2.0 and FMI 3.0 (the shared getters and setters).
+//! And in initialization mode, where no simulation is kept, the values read are the start
+//! state's.
 
 use bearing::fmu::variables::vr;
 use bearing::fmu::{BearingFmu, REAL_OUTPUTS};
@@ -213,4 +215,25 @@ fn fmi3_an_invalid_reference_or_state_after_a_remembered_success_is_refused() {
     vrs[1] = vr::AX;
     assert_eq!(f.reset(), h3::OK);
     f.refused(get_f64_into(&f, &vrs, &mut out, 2), "x (vr 100)");
+}
+
+/// Before fmi3ExitInitializationMode the values are those of the start state the current values
+/// give (built for the call, not kept), its per-ball loads included; the same array read again
+/// after a set that changes the start state follows it.
+#[test]
+fn fmi3_in_initialization_mode_the_outputs_and_ball_loads_are_the_start_state() {
+    let f = Fmu3::with(false).expect("instantiation");
+    assert_eq!(f.enter_init(None, 0.0, None), h3::OK);
+    let vrs = [vr::MAX_BALL_LOAD, vr::BALL_LOADS];
+    let read = |f: &Fmu3| {
+        let (s, values) = f.get_f64_n(&vrs, 10);
+        assert_eq!(s, h3::OK, "{:?}", f.log.entries());
+        let loads = &values[1..];
+        assert!(loads.iter().any(|q| *q > 0.0), "{values:?}");
+        assert_eq!(loads.iter().cloned().fold(0.0, f64::max), values[0]);
+        values[0]
+    };
+    let at_start_load = read(&f);
+    assert_eq!(f.set_f64(&[vr::LOAD_Y], &[-3000.0]), h3::OK);
+    assert!(read(&f) > 2.0 * at_start_load);
 }
