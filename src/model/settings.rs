@@ -49,7 +49,7 @@ pub enum AdaptiveMethod {
 pub struct SimulationSettings {
     /// Integrator. Default adaptive.
     pub solver: SolverKind,
-    /// Embedded pairs of the adaptive integrator (not an FMI variable). Default per regime.
+    /// Embedded pairs of the adaptive integrator (not an FMI variable). Default Nyström per regime.
     pub adaptive_method: AdaptiveMethod,
     /// Relative tolerance of the adaptive solver \[-\]. Default 1e-6.
     pub tolerance: f64,
