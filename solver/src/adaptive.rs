@@ -137,35 +137,41 @@ pub trait Tableau: Clone + Copy + std::fmt::Debug + PartialEq + Default + 'stati
     }
 }
 
-/// The trial step of an explicit pair with its stages written out (inside
-/// [`Tableau::attempt`]): `attempt_written_out!(Pair, f, start, [stage rows], B, E, E_LOW)`, a
-/// row per stage 2..=s as the (index, weight) terms of its nonzero weights ([`nonzero_terms`]),
-/// `B` the solution's weights over every stage, `E` and `E_LOW` (an `Option`) the error's
-/// nonzero terms (see [`error_norm_over`]). With constant row lengths each sum is unrolled: the
-/// same operations in the same order as the generic loop of [`Tableau::attempt`], in fewer
-/// instructions (docs/PERFORMANCE.md, "the solver's overhead").
+/// [`Tableau::attempt`] with the stages written out, as an item of a pair's `impl Tableau`:
+/// `attempt_written_out!(#[doc] [stage rows], B, E, E_LOW)`, a row per stage 2..=s as the
+/// (index, weight) terms of its nonzero weights ([`nonzero_terms`]), `B` the solution's weights
+/// over every stage, `E` and `E_LOW` (an `Option`) the error's nonzero terms (see
+/// [`error_norm_over`]). With constant row lengths each sum is unrolled: the same operations in
+/// the same order as the generic loop of [`Tableau::attempt`], in fewer instructions
+/// (docs/PERFORMANCE.md, "the solver's overhead").
 macro_rules! attempt_written_out {
     (
-        $pair:ty, $f:expr, $start:expr, [$($row:expr),+ $(,)?], $b:expr, $e:expr, $e_low:expr
-    ) => {{
-        use $crate::adaptive::{error_norm_over, stage_state, stage_state_over, Tableau, Trial};
-        let (f, start) = ($f, $start);
-        let (t, h, y) = (start.t, start.h, start.y);
-        let mut k = [*start.k1; { $b.len() + 1 }];
-        let mut stage = 1;
-        $(
-            let at = t + <$pair as Tableau>::C[stage] * h;
-            k[stage] = f(at, &stage_state_over(y, h, &$row, &k[..stage]));
-            stage += 1;
-        )+
-        let y_new = stage_state(y, h, &$b, &k[..stage]);
-        k[stage] = f(start.t_new, &y_new);
-        Trial {
-            error: error_norm_over(&k, start, &y_new, &$e[..], $e_low),
-            y: y_new,
-            f: k[stage],
+        $(#[$doc:meta])* [$($row:expr),+ $(,)?], $b:expr, $e:expr, $e_low:expr
+    ) => {
+        $(#[$doc])*
+        #[inline(always)]
+        fn attempt<const N: usize>(
+            f: &mut impl FnMut(f64, &$crate::MotionState<N>) -> $crate::adaptive::Derivative<N>,
+            start: &$crate::adaptive::StepStart<N>,
+        ) -> $crate::adaptive::Trial<N> {
+            use $crate::adaptive::{error_norm_over, stage_state, stage_state_over, Tableau, Trial};
+            let (t, h, y) = (start.t, start.h, start.y);
+            let mut k = [*start.k1; { $b.len() + 1 }];
+            let mut stage = 1;
+            $(
+                let at = t + <Self as Tableau>::C[stage] * h;
+                k[stage] = f(at, &stage_state_over(y, h, &$row, &k[..stage]));
+                stage += 1;
+            )+
+            let y_new = stage_state(y, h, &$b, &k[..stage]);
+            k[stage] = f(start.t_new, &y_new);
+            Trial {
+                error: error_norm_over(&k, start, &y_new, &$e[..], $e_low),
+                y: y_new,
+                f: k[stage],
+            }
         }
-    }};
+    };
 }
 pub(crate) use attempt_written_out;
 

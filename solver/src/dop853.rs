@@ -3,11 +3,7 @@
 //! is the next step's first (twelve evaluations per step); eighth-order solution, error from the
 //! blend of fifth- and third-order estimates of DOP853.
 
-use super::adaptive::{
-    attempt_written_out, nonzero_count, nonzero_terms, Control, Derivative, StepStart, Tableau,
-    Trial,
-};
-use super::MotionState;
+use super::adaptive::{attempt_written_out, nonzero_count, nonzero_terms, Control, Tableau};
 
 /// Dormand–Prince 8(5,3).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -173,26 +169,14 @@ impl Tableau for Dop853 {
     const E: &'static [f64] = &E5;
     const E_LOW: Option<&'static [f64]> = Some(&E3);
 
-    /// The stages written out (see `attempt_written_out`), less the stages' terms of zero weight
-    /// (16 of the 66; bit-identical, see `stage_state_over`).
-    #[inline(always)]
-    fn attempt<const N: usize>(
-        f: &mut impl FnMut(f64, &MotionState<N>) -> Derivative<N>,
-        start: &StepStart<N>,
-    ) -> Trial<N> {
-        attempt_written_out!(
-            Self,
-            f,
-            start,
-            [
-                STAGE2, STAGE3, STAGE4, STAGE5, STAGE6, STAGE7, STAGE8, STAGE9, STAGE10, STAGE11,
-                STAGE12,
-            ],
-            B,
-            ERROR5,
-            Some(&ERROR3[..])
-        )
-    }
+    attempt_written_out!(
+        /// The stages written out (see `attempt_written_out`), less the stages' terms of zero weight
+        /// (16 of the 66; bit-identical, see `stage_state_over`).
+        [ STAGE2, STAGE3, STAGE4, STAGE5, STAGE6, STAGE7, STAGE8, STAGE9, STAGE10, STAGE11, STAGE12, ],
+        B,
+        ERROR5,
+        Some(&ERROR3[..])
+    );
 }
 
 #[cfg(test)]

@@ -2,11 +2,7 @@
 //! seven stages, first same as last, so six evaluations per step; fifth-order solution with a
 //! fourth-order embedded estimate.
 
-use super::adaptive::{
-    attempt_written_out, nonzero_count, nonzero_terms, Control, Derivative, StepStart, Tableau,
-    Trial,
-};
-use super::MotionState;
+use super::adaptive::{attempt_written_out, nonzero_count, nonzero_terms, Control, Tableau};
 
 /// Dormand–Prince 5(4).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
@@ -69,20 +65,11 @@ impl Tableau for Dopri5 {
     const E: &'static [f64] = &E;
     const E_LOW: Option<&'static [f64]> = None;
 
-    /// The stages written out (see `attempt_written_out`; the rows have no zero weights).
-    #[inline(always)]
-    fn attempt<const N: usize>(
-        f: &mut impl FnMut(f64, &MotionState<N>) -> Derivative<N>,
-        start: &StepStart<N>,
-    ) -> Trial<N> {
-        attempt_written_out!(
-            Self,
-            f,
-            start,
-            [STAGE2, STAGE3, STAGE4, STAGE5, STAGE6],
-            B,
-            ERROR,
-            None
-        )
-    }
+    attempt_written_out!(
+        /// The stages written out (see `attempt_written_out`; the rows have no zero weights).
+        [STAGE2, STAGE3, STAGE4, STAGE5, STAGE6],
+        B,
+        ERROR,
+        None
+    );
 }
