@@ -9,6 +9,7 @@ use super::housing::{Housing, HousingSystem, HOUSING_DOF};
 use super::regime::RegimeSolver;
 use super::settings::{AdaptiveMethod, SimulationSettings, SolverKind};
 use super::slip::{knot_interval, KnotValues, SlipSegment};
+use super::step_system::{turned_by_series, SERIES_LIMIT};
 use super::{BearingParams, Inputs};
 use crate::solver::adaptive::{Adaptive, Tableau};
 use crate::solver::{
@@ -165,16 +166,67 @@ pub(super) struct Place {
     pub(super) orientation: Orientation,
 }
 
-impl Place {
-    pub(super) fn new(model: &BearingModel, time: f64, shaft_angle: f64, cage_angle: f64) -> Self {
+/// The angles at which the places' orientation was last computed directly (two libm sincos),
+/// with that orientation. A place within [`SERIES_LIMIT`] of it in both angles takes it turned by
+/// the angle differences, by series; a farther place becomes the anchor. So every place's
+/// orientation is one series turn from a direct one (no drift, however long the run) and a pure
+/// function of the anchor's angles and the place's: a restored state recomputes it bit for bit.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Anchor {
+    pub(super) shaft_angle: f64,
+    pub(super) cage_angle: f64,
+    orientation: Orientation,
+}
+
+impl Anchor {
+    /// The anchor at (θ_s, θ_c) \[rad\].
+    pub(super) fn new(model: &BearingModel, shaft_angle: f64, cage_angle: f64) -> Self {
         Self {
-            time,
             shaft_angle,
             cage_angle,
             orientation: model.orientation(shaft_angle, cage_angle),
         }
     }
 
+    /// Whether a place at (θ_s, θ_c) is turned from this anchor (false for a NaN angle).
+    pub(super) fn reaches(&self, shaft_angle: f64, cage_angle: f64) -> bool {
+        (shaft_angle - self.shaft_angle).abs() <= SERIES_LIMIT
+            && (cage_angle - self.cage_angle).abs() <= SERIES_LIMIT
+    }
+
+    /// The place at `time` and (θ_s, θ_c), the anchor moved there first when out of reach.
+    #[inline]
+    pub(super) fn place(
+        &mut self,
+        model: &BearingModel,
+        time: f64,
+        shaft_angle: f64,
+        cage_angle: f64,
+    ) -> Place {
+        if !self.reaches(shaft_angle, cage_angle) {
+            *self = Self::new(model, shaft_angle, cage_angle);
+        }
+        let orientation = if shaft_angle == self.shaft_angle && cage_angle == self.cage_angle {
+            self.orientation
+        } else {
+            // Exact differences (Sterbenz) once the angles exceed half a radian.
+            turned_by_series(
+                model,
+                &self.orientation,
+                shaft_angle - self.shaft_angle,
+                cage_angle - self.cage_angle,
+            )
+        };
+        Place {
+            time,
+            shaft_angle,
+            cage_angle,
+            orientation,
+        }
+    }
+}
+
+impl Place {
     /// The bearing's step system from this place.
     pub(super) fn system<'a>(&self, model: &'a BearingModel, inputs: Inputs) -> StepSystem<'a> {
         StepSystem::with_orientation(
@@ -232,6 +284,7 @@ pub(super) struct Advance<'a> {
     pub(super) model: &'a BearingModel,
     pub(super) inputs: &'a Inputs,
     pub(super) slip: Option<&'a mut SlipScratch>,
+    pub(super) anchor: &'a mut Anchor,
     pub(super) from: Place,
     pub(super) t_end: f64,
     pub(super) budget: &'a mut u64,
@@ -253,6 +306,7 @@ where
         model,
         inputs,
         mut slip,
+        anchor,
         from,
         t_end,
         budget,
@@ -304,7 +358,7 @@ where
             Err(e) => e.time_reached(),
         };
         let (shaft_angle, cage_angle) = bearing.angles(reached);
-        at = Place::new(model, reached, shaft_angle, cage_angle);
+        at = anchor.place(model, reached, shaft_angle, cage_angle);
         if result.is_err() || piece_end == t_end {
             return (at, result);
         }
@@ -451,6 +505,55 @@ mod tests {
             assert!(times.contains(t), "event at {t} s not landed on");
         }
         events.len()
+    }
+
+    /// 10^5 places, speeds changing every 1,000 (forward, fast, reversed, nearly still), each
+    /// place's orientation turned from its anchor against the direct trigonometry. The angle
+    /// increments are dyadic (close to 1797 and 15,500 rpm at 12 kHz), so the accumulated angles
+    /// are exact and the direct computation is accurate to an ulp: the cosines and sines stay
+    /// within 1e-15 (measured: 2.2e-16), whatever the run's length; turning each place from the
+    /// previous one instead drifts to 9.5e-13 over this run.
+    #[test]
+    fn orientations_turned_from_their_anchor_stay_within_a_few_ulp_of_direct_ones() {
+        let bits = |k: i32| 2f64.powi(-k);
+        let increments = [
+            (bits(6), bits(6) * 0.375),
+            (69.0 * bits(9), 69.0 * bits(9) * 0.375),
+            (-bits(5), -bits(5) * 0.375),
+            (bits(20), bits(22)),
+        ];
+        let directions = |o: &Orientation| [o.ball_cos, o.ball_sin, o.shaft_cos, o.shaft_sin];
+        for location in (0..3).filter_map(DefectLocation::from_index) {
+            let params = BearingParams {
+                defect_location: location,
+                ..BearingParams::default()
+            };
+            let model = BearingModel::new(params, 1e-3).unwrap();
+            let (mut shaft, mut cage) = (0.0, 0.0);
+            let mut anchor = Anchor::new(&model, shaft, cage);
+            let (mut worst_turn, mut worst_phase, mut anchors) = (0.0f64, 0.0f64, 0);
+            for n in 0..100_000 {
+                let (shaft_step, cage_step) = increments[(n / 1_000) % increments.len()];
+                shaft += shaft_step;
+                cage += cage_step;
+                let before = anchor.shaft_angle;
+                let o = anchor.place(&model, n as f64, shaft, cage).orientation;
+                anchors += usize::from(anchor.shaft_angle != before);
+                let direct = model.orientation(shaft, cage);
+                let turned = directions(&o).into_iter().zip(directions(&direct));
+                let off = turned.map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+                worst_turn = worst_turn.max(off);
+                // The direct phase of an outer-race or ball defect rounds its unwrapped sum.
+                let phase = model.defect_phase(shaft, cage);
+                let period = model.defect_period();
+                let off = (o.defect_delta - direct.defect_delta).abs();
+                let off = off.min(period - off) - 4.0 * f64::EPSILON * phase.abs();
+                worst_phase = worst_phase.max(off);
+            }
+            assert!(worst_turn < 1e-15, "{location:?}: {worst_turn:e}");
+            assert!(worst_phase < 1e-14, "{location:?}: {worst_phase:e}");
+            assert!(anchors > 5_000, "{location:?}: {anchors} anchors");
+        }
     }
 
     #[test]

@@ -6,13 +6,16 @@ use thiserror::Error;
 
 use super::dynamics::BearingModel;
 use super::housing::{Housing, HousingSystem};
-use super::integration::{advance, Advance, Dynamics, Place, Rigid, SlipScratch, SolverState};
+use super::integration::{
+    advance, Advance, Anchor, Dynamics, Place, Rigid, SlipScratch, SolverState,
+};
 use super::kinematics::characteristic_frequencies;
 use super::regime::balanced_displacement_scale;
 pub use super::settings::{
     AdaptiveMethod, SimulationSettings, SolverKind, DISPLACEMENT_SCALE, VELOCITY_SCALE,
 };
 use super::slip::{standard_normal, SlipSegment, NOISE_STREAM};
+use super::step_system::SERIES_LIMIT;
 use super::{BearingParams, Inputs, ModelError};
 use crate::solver::{MotionState, SolverError, SolverStats};
 
@@ -103,6 +106,11 @@ pub struct Snapshot {
     pub shaft_angle: f64,
     /// θ_c \[rad\].
     pub cage_angle: f64,
+    /// θ_s where the orientation (the angles' cosines and sines) was last computed directly
+    /// \[rad\]; the current one is that turned by series, so within 0.25 rad of `shaft_angle`.
+    pub anchor_shaft_angle: f64,
+    /// θ_c of the same, within 0.25 rad of `cage_angle` \[rad\].
+    pub anchor_cage_angle: f64,
     /// Communication points completed: the index of the current sensor-noise draw.
     pub noise_draws: u64,
     dynamics: Dynamics,
@@ -118,6 +126,8 @@ pub struct Simulation {
     settings: SimulationSettings,
     start_time: f64,
     place: Place,
+    /// Where `place`'s orientation is turned from.
+    anchor: Anchor,
     noise_draws: u64,
     dynamics: Dynamics,
     /// Slip's working memory, when the balls slip.
@@ -178,7 +188,8 @@ impl Simulation {
                 solver: SolverState::new(&settings, displacement_scale),
             },
         };
-        let place = Place::new(&model, start_time, 0.0, 0.0);
+        let mut anchor = Anchor::new(&model, 0.0, 0.0);
+        let place = anchor.place(&model, start_time, 0.0, 0.0);
         Ok(Self {
             model,
             housing,
@@ -186,6 +197,7 @@ impl Simulation {
             settings,
             start_time,
             place,
+            anchor,
             noise_draws: 0,
             dynamics,
             slip: None,
@@ -288,6 +300,7 @@ impl Simulation {
             model: &self.model,
             inputs: &self.inputs,
             slip: self.slip.as_deref_mut(),
+            anchor: &mut self.anchor,
             from: self.place,
             t_end,
             budget: &mut budget,
@@ -436,6 +449,8 @@ impl Simulation {
             time: self.place.time,
             shaft_angle: self.place.shaft_angle,
             cage_angle: self.place.cage_angle,
+            anchor_shaft_angle: self.anchor.shaft_angle,
+            anchor_cage_angle: self.anchor.cage_angle,
             noise_draws: self.noise_draws,
             dynamics: self.dynamics.clone(),
         }
@@ -450,6 +465,8 @@ impl Simulation {
             ("time", s.time),
             ("shaft_angle", s.shaft_angle),
             ("cage_angle", s.cage_angle),
+            ("anchor_shaft_angle", s.anchor_shaft_angle),
+            ("anchor_cage_angle", s.anchor_cage_angle),
         ];
         for (field, value) in finite {
             if !value.is_finite() {
@@ -481,7 +498,35 @@ impl Simulation {
             });
         }
         let model = BearingModel::new(s.params, s.inputs.defect_width)?;
-        let place = Place::new(&model, s.time, s.shaft_angle, s.cage_angle);
+        let mut anchor = Anchor::new(&model, s.anchor_shaft_angle, s.anchor_cage_angle);
+        // A run turns only places within reach of the anchor; a farther one becomes the anchor.
+        if !anchor.reaches(s.shaft_angle, s.cage_angle) {
+            let shaft_off = !anchor.reaches(s.shaft_angle, s.anchor_cage_angle);
+            let (field, value, name, angle) = if shaft_off {
+                (
+                    "anchor_shaft_angle",
+                    s.anchor_shaft_angle,
+                    "shaft_angle",
+                    s.shaft_angle,
+                )
+            } else {
+                (
+                    "anchor_cage_angle",
+                    s.anchor_cage_angle,
+                    "cage_angle",
+                    s.cage_angle,
+                )
+            };
+            return Err(ModelError::OutOfRange {
+                field,
+                value,
+                limit: format!(
+                    "the orientation's anchor must be within {SERIES_LIMIT} rad of the \
+                     snapshot's {name} = {angle}"
+                ),
+            });
+        }
+        let place = anchor.place(&model, s.time, s.shaft_angle, s.cage_angle);
         Ok(Simulation {
             model,
             housing: s
@@ -493,6 +538,7 @@ impl Simulation {
             settings: s.settings,
             start_time: s.start_time,
             place,
+            anchor,
             noise_draws: s.noise_draws,
             dynamics: s.dynamics,
             slip: None,

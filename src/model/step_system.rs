@@ -33,7 +33,7 @@ const COS_SERIES: [f64; 6] = [
 
 /// Largest angle increment \[rad\] rotated by series rather than recomputed: 15,500 rpm over a
 /// 1/12,000 s step is 0.135 rad.
-const SERIES_LIMIT: f64 = 0.25;
+pub(super) const SERIES_LIMIT: f64 = 0.25;
 
 /// (sin φ, cos φ) for |φ| <= SERIES_LIMIT by Taylor series to φ^11 and φ^12 (truncation
 /// < 3e-18): an angle increment within a step, far cheaper than libm's sincos.
@@ -57,6 +57,40 @@ pub(super) fn small_angles_sin_cos(phi: f64x2) -> (f64x2, f64x2) {
         cos = cos * p2 + f64x2::splat(COS_SERIES[k]);
     }
     (phi + phi * p2 * sin, f64x2::ONE + p2 * cos)
+}
+
+/// `o` turned by the angle increments `shaft_step` and `cage_step` \[rad\], each at most
+/// [`SERIES_LIMIT`] in magnitude: the ball and shaft directions by series, the defect phase by its
+/// increment (what [`StepSystem::orientation`] does within a step).
+#[inline(always)]
+pub(super) fn turned_by_series(
+    model: &BearingModel,
+    o: &Orientation,
+    shaft_step: f64,
+    cage_step: f64,
+) -> Orientation {
+    let (sin, cos) = small_angles_sin_cos(f64x2::new([cage_step, shaft_step]));
+    let ([sc, ss], [cc, cs]) = (sin.to_array(), cos.to_array());
+    let delta = match model.params().defect_location {
+        DefectLocation::InnerRace => {
+            let mut delta = o.defect_delta + (shaft_step - cage_step);
+            if delta >= TAU {
+                delta -= TAU;
+            } else if delta < 0.0 {
+                delta += TAU;
+            }
+            delta
+        }
+        DefectLocation::OuterRace => wrap(o.defect_delta + cage_step, TAU),
+        DefectLocation::Ball => wrap(o.defect_delta + model.spin_ratio() * cage_step, HALF_TURN),
+    };
+    Orientation {
+        ball_cos: o.ball_cos * cc - o.ball_sin * sc,
+        ball_sin: o.ball_sin * cc + o.ball_cos * sc,
+        shaft_cos: o.shaft_cos * cs - o.shaft_sin * ss,
+        shaft_sin: o.shaft_sin * cs + o.shaft_cos * ss,
+        defect_delta: delta,
+    }
 }
 
 /// The bearing over one communication step: inputs constant, angles linear in time from the
@@ -156,32 +190,7 @@ impl<'a> StepSystem<'a> {
         if shaft_step.abs() > SERIES_LIMIT || cage_step.abs() > SERIES_LIMIT {
             return self.orientation_afresh(t);
         }
-        let o = &self.start_orientation;
-        let (sin, cos) = small_angles_sin_cos(f64x2::new([cage_step, shaft_step]));
-        let ([sc, ss], [cc, cs]) = (sin.to_array(), cos.to_array());
-        let delta = match self.model.params().defect_location {
-            DefectLocation::InnerRace => {
-                let mut delta = o.defect_delta + (shaft_step - cage_step);
-                if delta >= TAU {
-                    delta -= TAU;
-                } else if delta < 0.0 {
-                    delta += TAU;
-                }
-                delta
-            }
-            DefectLocation::OuterRace => wrap(o.defect_delta + cage_step, TAU),
-            DefectLocation::Ball => wrap(
-                o.defect_delta + self.model.spin_ratio() * cage_step,
-                HALF_TURN,
-            ),
-        };
-        Orientation {
-            ball_cos: o.ball_cos * cc - o.ball_sin * sc,
-            ball_sin: o.ball_sin * cc + o.ball_cos * sc,
-            shaft_cos: o.shaft_cos * cs - o.shaft_sin * ss,
-            shaft_sin: o.shaft_sin * cs + o.shaft_cos * ss,
-            defect_delta: delta,
-        }
+        turned_by_series(self.model, &self.start_orientation, shaft_step, cage_step)
     }
 
     /// [`Self::orientation`] for the outputs, evaluated at the start: there the start's own

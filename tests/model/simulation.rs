@@ -280,3 +280,71 @@ fn equilibrium_for_tiny_and_huge_loads() {
         );
     }
 }
+
+/// A snapshot at each of 40 consecutive points continues bit for bit over the next five, the
+/// shaft speed changing on the way: the snapshots fall both on places where the orientation was
+/// computed directly (its anchor) and on places turned from an anchor.
+#[test]
+fn snapshots_at_consecutive_points_continue_bit_identically() {
+    let inputs = |k: usize| Inputs {
+        shaft_speed: rpm_to_rad_per_s(if k % 9 < 5 { 1797.0 } else { 2600.0 }),
+        ..Inputs::default()
+    };
+    let advance = |sim: &mut Simulation, k: usize| {
+        sim.set_inputs(inputs(k)).unwrap();
+        sim.advance_to((k + 1) as f64 * DT).unwrap();
+        format!("{:?}", sim.outputs())
+    };
+    let mut sim = start_default();
+    let mut at_anchor = 0;
+    for k in 0..40 {
+        advance(&mut sim, k);
+        let snapshot = sim.snapshot();
+        at_anchor += usize::from(snapshot.anchor_shaft_angle == snapshot.shaft_angle);
+        let bytes = postcard::to_stdvec(&snapshot).unwrap();
+        let mut restored =
+            Simulation::from_snapshot(postcard::from_bytes(&bytes).unwrap()).unwrap();
+        let mut original = sim.clone();
+        for j in k + 1..k + 6 {
+            assert_eq!(
+                advance(&mut original, j),
+                advance(&mut restored, j),
+                "{k} {j}"
+            );
+        }
+    }
+    assert!(
+        (2..35).contains(&at_anchor),
+        "{at_anchor} snapshots at an anchor"
+    );
+}
+
+#[test]
+fn a_snapshot_whose_orientation_anchor_is_out_of_reach_is_refused() {
+    let mut sim = start_default();
+    sim.advance_to(0.05).unwrap();
+    let good = sim.snapshot();
+    let mut far = good.clone();
+    far.anchor_shaft_angle = good.shaft_angle - 0.3;
+    let err = Simulation::from_snapshot(far).unwrap_err();
+    assert_eq!(err.field(), "anchor_shaft_angle", "{err}");
+    assert!(err.to_string().contains("within 0.25 rad"), "{err}");
+    let mut far = good.clone();
+    far.anchor_cage_angle = good.cage_angle + 0.26;
+    let err = Simulation::from_snapshot(far).unwrap_err();
+    assert_eq!(err.field(), "anchor_cage_angle", "{err}");
+    let mut nan = good.clone();
+    nan.anchor_cage_angle = f64::NAN;
+    let err = Simulation::from_snapshot(nan).unwrap_err();
+    assert!(
+        matches!(
+            err,
+            ModelError::NotFinite {
+                field: "anchor_cage_angle",
+                ..
+            }
+        ),
+        "{err}"
+    );
+    assert!(Simulation::from_snapshot(good).is_ok());
+}
