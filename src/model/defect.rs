@@ -127,6 +127,10 @@ pub struct DefectEvents {
     direction: f64,
     pitch: f64,
     defect_angle: f64,
+    /// Events this close to the interval ends carry no information \[s\].
+    sliver: f64,
+    /// Whether the lattice point `next` looked at last is an exit (None before it looked).
+    last_is_exit: Option<bool>,
 }
 
 impl DefectEvents {
@@ -135,6 +139,25 @@ impl DefectEvents {
     pub fn new(t0: f64, t1: f64, psi0: f64, rate: f64, ball_count: u32, defect_angle: f64) -> Self {
         let pitch = TAU / f64::from(ball_count);
         Self::with_pitch(t0, t1, psi0, rate, pitch, defect_angle)
+    }
+
+    /// No events (healthy, or at rest): nothing reads the lattice, which would cost three
+    /// `floor` calls without SSE4.1.
+    #[cold]
+    fn without_events(t0: f64, t1: f64, rate: f64, pitch: f64, defect_angle: f64) -> Self {
+        Self {
+            t0,
+            t1,
+            psi0: 0.0,
+            rate,
+            pitch,
+            defect_angle,
+            next_entry: 0.0,
+            next_exit: 0.0,
+            direction: 0.0,
+            sliver: 0.0,
+            last_is_exit: None,
+        }
     }
 
     /// Events of the lattice ψ ≡ k·pitch (entries) and ψ ≡ k·pitch + φ (exits): one ball of a
@@ -147,9 +170,6 @@ impl DefectEvents {
         pitch: f64,
         defect_angle: f64,
     ) -> Self {
-        // Only ψ modulo the pitch matters. Reduced, the lattice indices stay small, so stepping
-        // one index always moves ψ (at |ψ0|/pitch > 2^53 `k + 1 == k` and `next` never ended).
-        let psi0 = reduce_angle(psi0, pitch);
         let direction = if rate > 0.0 {
             1.0
         } else if rate < 0.0 {
@@ -157,6 +177,13 @@ impl DefectEvents {
         } else {
             0.0
         };
+        let direction = if defect_angle > 0.0 { direction } else { 0.0 };
+        if direction == 0.0 {
+            return Self::without_events(t0, t1, rate, pitch, defect_angle);
+        }
+        // Only ψ modulo the pitch matters. Reduced, the lattice indices stay small, so stepping
+        // one index always moves ψ (at |ψ0|/pitch > 2^53 `k + 1 == k` and `next` never ended).
+        let psi0 = reduce_angle(psi0, pitch);
         let (next_entry, next_exit) = if direction > 0.0 {
             (
                 (psi0 / pitch).floor() + 1.0,
@@ -177,8 +204,21 @@ impl DefectEvents {
             defect_angle,
             next_entry,
             next_exit,
-            direction: if defect_angle > 0.0 { direction } else { 0.0 },
+            direction,
+            sliver: 1e-12 * (t1 - t0).abs().max(1e-9),
+            last_is_exit: None,
         }
+    }
+
+    /// Whether a ball is inside the defect before the event `next` returned last, or, once it
+    /// has returned None, before the first event past the interval's end. A pass lies between
+    /// an entry lattice point and the exit after it (φ < pitch), so a ball is inside before an
+    /// exit when ψ rises and before an entry when it falls; with φ >= pitch always. None while
+    /// `next` has looked at no lattice point (before its first call, or a rate or defect angle
+    /// of 0), where the lattice says nothing.
+    pub fn inside_before_last(&self) -> Option<bool> {
+        self.last_is_exit
+            .map(|exit| self.defect_angle >= self.pitch || exit == (self.rate > 0.0))
     }
 }
 
@@ -213,13 +253,13 @@ impl Iterator for DefectEvents {
             } else {
                 self.next_exit += self.direction;
             }
+            self.last_is_exit = Some(!is_entry);
             let t = self.t0 + (psi - self.psi0) / self.rate;
-            // Slivers next to the interval ends carry no information: skip them.
-            let sliver = 1e-12 * (self.t1 - self.t0).abs().max(1e-9);
-            if t <= self.t0 + sliver {
+            // Slivers next to the interval ends: skipped.
+            if t <= self.t0 + self.sliver {
                 continue;
             }
-            if t >= self.t1 - sliver {
+            if t >= self.t1 - self.sliver {
                 self.direction = 0.0;
                 return None;
             }

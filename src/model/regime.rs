@@ -10,7 +10,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::contact_events::ContactGeometry;
-use super::defect::MergedEvents;
+use super::defect::{DefectEvents, MergedEvents};
 use super::dynamics::{BearingModel, StepSystem};
 use super::settings::{AdaptiveMethod, SimulationSettings, DISPLACEMENT_SCALE, VELOCITY_SCALE};
 use crate::solver::adaptive::{AdaptiveSettings, Dop853, Dopri5};
@@ -267,7 +267,7 @@ impl<const N: usize> RegimeSolver<N> {
         &mut self,
         system: &S,
         bearing: &StepSystem,
-        events: impl Iterator<Item = f64>,
+        events: impl PassEvents,
         bound: f64,
         horizon: f64,
         sliver: f64,
@@ -283,13 +283,16 @@ impl<const N: usize> RegimeSolver<N> {
                 cap: *budget,
             });
         }
+        let between_passes = bearing.time_between_passes();
         let mut landings = PassLandings {
             bearing,
             events,
             pending: None,
             horizon,
             sliver,
-            all_rough: bearing.time_between_passes() < self.solver.shortest_smooth_stretch(),
+            all_rough: between_passes < self.solver.shortest_smooth_stretch(),
+            // Infinite when healthy (a defect of no depth still has events) or at rest.
+            lattice_knows_passes: between_passes.is_finite(),
             contacts: None,
         };
         *motion = match &mut self.solver {
@@ -301,6 +304,23 @@ impl<const N: usize> RegimeSolver<N> {
         Ok(())
     }
 }
+
+/// Defect events in time order that may say whether a ball is inside the defect between them.
+trait PassEvents: Iterator<Item = f64> {
+    /// See [`DefectEvents::inside_before_last`]; None if not known.
+    fn inside_before_last(&self) -> Option<bool> {
+        None
+    }
+}
+
+impl PassEvents for DefectEvents {
+    fn inside_before_last(&self) -> Option<bool> {
+        DefectEvents::inside_before_last(self)
+    }
+}
+
+/// The slipped events: each ball has its own lattice.
+impl PassEvents for &mut MergedEvents {}
 
 /// Where a per-regime step must end: every defect entry and exit, and the horizon; a piece is
 /// rough while a ball is inside the defect, and integrated with the low-order pair then or when
@@ -316,11 +336,14 @@ struct PassLandings<'a, I> {
     sliver: f64,
     /// Passes too close for the high-order pair to pay: every piece is low-order.
     all_rough: bool,
+    /// A piece is rough if the event lattice says a ball is inside before the event that
+    /// ends it (false when healthy or at rest: then the orientation at the middle decides).
+    lattice_knows_passes: bool,
     /// The balls' geometry, to land on contact changes (None with slip).
     contacts: Option<Option<ContactGeometry>>,
 }
 
-impl<const N: usize, I: Iterator<Item = f64>> Landings<N> for PassLandings<'_, I> {
+impl<const N: usize, I: PassEvents> Landings<N> for PassLandings<'_, I> {
     fn predicted_kink(&mut self, at: StatePoint<N>, end: f64) -> Option<f64> {
         let span = end - at.0;
         // Built at the first trial: a communication step that a step crosses needs none.
@@ -342,11 +365,79 @@ impl<const N: usize, I: Iterator<Item = f64>> Landings<N> for PassLandings<'_, I
                 _ => break self.horizon,
             }
         };
-        let rough = self.bearing.in_defect_pass(0.5 * (t + end));
+        // The events bracket every pass, so the lattice's answer is the orientation's at the
+        // piece's middle, without it (98 instructions a piece on case 1).
+        let lattice = if self.lattice_knows_passes {
+            self.events.inside_before_last()
+        } else {
+            None
+        };
+        let rough = lattice.unwrap_or_else(|| self.bearing.in_defect_pass(0.5 * (t + end)));
         Piece {
             end,
             rough,
             low_order: self.all_rough || rough,
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{BearingParams, DefectLocation, Inputs};
+
+    /// The lattice's answer after each event, and after the last, is the orientation's at the
+    /// middle of the stretch before that event (or before the interval's end).
+    #[test]
+    fn the_lattice_says_where_a_ball_is_inside_as_the_orientation_does() {
+        let mut checked = [0; 2];
+        for location in [
+            DefectLocation::InnerRace,
+            DefectLocation::OuterRace,
+            DefectLocation::Ball,
+        ] {
+            for (balls, width) in [(9, 0.1778e-3), (9, 2e-3), (3, 7.9e-3), (64, 1e-3)] {
+                let params = BearingParams {
+                    ball_count: balls,
+                    defect_location: location,
+                    ..BearingParams::default()
+                };
+                let model = BearingModel::new(params, width).unwrap();
+                for (speed, t0, shaft, cage) in [
+                    (188.2, 0.0, 0.0, 0.0),
+                    (1623.0, 0.37, 1234.5, 501.25),
+                    (-900.0, 0.125, -3.5, 17.0),
+                ] {
+                    let inputs = Inputs {
+                        shaft_speed: speed,
+                        ..Inputs::default()
+                    };
+                    let bearing = StepSystem::new(&model, inputs, t0, shaft, cage);
+                    let t1 = t0 + 0.02;
+                    let mut events = bearing.defect_events(t1);
+                    let mut from = t0;
+                    loop {
+                        let next = events.next();
+                        let to = next.unwrap_or(t1);
+                        let inside = events.inside_before_last().unwrap();
+                        assert_eq!(
+                            inside,
+                            bearing.in_defect_pass(0.5 * (from + to)),
+                            "{location:?} Z {balls} W {width} ω {speed}: ({from}, {to})"
+                        );
+                        checked[usize::from(inside)] += 1;
+                        let Some(t) = next else { break };
+                        from = t;
+                    }
+                }
+            }
+        }
+        assert!(checked[0] > 100 && checked[1] > 100, "{checked:?}");
+        // A defect as wide as the pitch: always inside.
+        let mut wide = DefectEvents::with_pitch(0.0, 1.0, 0.1, 3.0, 0.5, 0.6);
+        while wide.next().is_some() {
+            assert_eq!(wide.inside_before_last(), Some(true));
+        }
+        assert_eq!(wide.inside_before_last(), Some(true));
     }
 }
