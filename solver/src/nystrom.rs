@@ -142,6 +142,10 @@ struct NystromStep<'a, const N: usize> {
     force: [[f64; N]; MAX_STAGES],
     /// (u, q, g, e^{−ατ}) of the last stage computed.
     last: ([f64; N], [f64; N], [f64; N], f64),
+    /// (c, e^{−α c h}, e^{α c h}) of the last stage computed (c = NaN before the first): a
+    /// stage at the same c (RKN8(6)'s last two, both at c = 1) takes the same pair, which
+    /// the written-out steps decide at compile time.
+    factors: (f64, f64, f64),
 }
 
 impl<'a, const N: usize> NystromStep<'a, N> {
@@ -159,6 +163,7 @@ impl<'a, const N: usize> NystromStep<'a, N> {
             w0: std::array::from_fn(|i| y.v[i] + alpha * y.q[i]),
             force,
             last: ([0.0; N], [0.0; N], [0.0; N], 1.0),
+            factors: (f64::NAN, 1.0, 1.0),
         }
     }
 
@@ -176,7 +181,12 @@ impl<'a, const N: usize> NystromStep<'a, N> {
         let (h, tau) = (start.h, c * start.h);
         let sum = a.combine(&self.force);
         let u: [f64; N] = std::array::from_fn(|i| start.y.q[i] + tau * self.w0[i] + h * h * sum[i]);
-        let (decay, growth) = exp_pair(alpha * tau);
+        let (decay, growth) = if c == self.factors.0 {
+            (self.factors.1, self.factors.2)
+        } else {
+            exp_pair(alpha * tau)
+        };
+        self.factors = (c, decay, growth);
         let q = u.map(|x| decay * x);
         let t = if c == 1.0 { start.t_new } else { start.t + tau };
         let g = f(t, &MotionState { q, v: [0.0; N] }).v;
