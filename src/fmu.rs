@@ -317,7 +317,7 @@ impl FmuModel for BearingFmu {
         let Some(sim) = &self.simulation else {
             return self.calculate_start_values(experiment);
         };
-        self.outputs = sim.outputs();
+        sim.write_outputs(&mut self.outputs);
         self.contact_stiffness = sim.contact_stiffness();
         Ok(())
     }

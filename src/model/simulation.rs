@@ -9,7 +9,7 @@ use super::housing::{Housing, HousingSystem};
 use super::integration::{
     advance, Advance, Anchor, Dynamics, Place, Rigid, SlipScratch, SolverState,
 };
-use super::kinematics::characteristic_frequencies;
+use super::kinematics::{characteristic_frequencies, CharacteristicFrequencies};
 use super::regime::balanced_displacement_scale;
 pub use super::settings::{
     AdaptiveMethod, SimulationSettings, SolverKind, DISPLACEMENT_SCALE, VELOCITY_SCALE,
@@ -134,6 +134,14 @@ pub struct Simulation {
     slip: Option<Box<SlipScratch>>,
     /// cos ψ, sin ψ of the sensor's axis (`sensor_direction`, a parameter: fixed for the run).
     sensor_axis: [f64; 2],
+    /// The characteristic frequencies at the shaft speed in force (set with the inputs).
+    frequencies: CharacteristicFrequencies,
+}
+
+/// The characteristic frequencies the outputs give: magnitudes, since a reverse-running shaft
+/// passes its defect just as often.
+fn output_frequencies(params: &BearingParams, inputs: &Inputs) -> CharacteristicFrequencies {
+    characteristic_frequencies(params, inputs.shaft_speed.abs())
 }
 
 /// cos ψ, sin ψ of the sensor's axis at `sensor_direction` ψ \[rad\].
@@ -202,6 +210,7 @@ impl Simulation {
             dynamics,
             slip: None,
             sensor_axis: sensor_axis(params.housing.sensor_direction),
+            frequencies: output_frequencies(&params, &inputs),
         }
         .with_slip_scratch())
     }
@@ -272,6 +281,7 @@ impl Simulation {
             self.model.set_defect_width(inputs.defect_width)?;
         }
         self.inputs = inputs;
+        self.frequencies = output_frequencies(self.model.params(), &inputs);
         self.dynamics.invalidate();
         if let Some(scratch) = &mut self.slip {
             let cage_speed = self.model.cage_speed(inputs.shaft_speed);
@@ -341,6 +351,17 @@ impl Simulation {
 
     /// Outputs at the current time.
     pub fn outputs(&self) -> Outputs {
+        self.outputs_now()
+    }
+
+    /// [`Self::outputs`] written into `out`: built there in place, without the copy of a
+    /// returned value (a host reads the outputs at every communication point).
+    pub fn write_outputs(&self, out: &mut Outputs) {
+        *out = self.outputs_now();
+    }
+
+    #[inline(always)]
+    fn outputs_now(&self) -> Outputs {
         let segment = self.slip_segment();
         let Place {
             time,
@@ -353,8 +374,7 @@ impl Simulation {
             .system(&self.model, self.inputs)
             .with_slip(segment);
         let p = self.model.params();
-        // Frequencies are magnitudes: a reverse-running shaft passes its defect just as often.
-        let f = characteristic_frequencies(p, self.inputs.shaft_speed.abs());
+        let f = self.frequencies;
         let (q, v, a, contact, housing, sensor) = match (&self.dynamics, &self.housing) {
             (Dynamics::Rigid { motion, .. }, _) => {
                 let (a, contact) = bearing.evaluate(time, &motion.q, &motion.v);
@@ -543,6 +563,7 @@ impl Simulation {
             dynamics: s.dynamics,
             slip: None,
             sensor_axis: sensor_axis(s.params.housing.sensor_direction),
+            frequencies: output_frequencies(&s.params, &s.inputs),
         }
         .with_slip_scratch())
     }

@@ -348,3 +348,29 @@ fn a_snapshot_whose_orientation_anchor_is_out_of_reach_is_refused() {
     );
     assert!(Simulation::from_snapshot(good).is_ok());
 }
+
+/// The frequency outputs are kept with the inputs: they follow every shaft speed set (as
+/// magnitudes, for a reversed shaft too) and come back with a restored state.
+#[test]
+fn the_frequency_outputs_follow_the_shaft_speed_and_a_restored_state() {
+    let mut sim = start_default();
+    let params = *sim.params();
+    for rpm in [1797.0, 3000.0, -2500.0] {
+        let inputs = Inputs {
+            shaft_speed: rpm_to_rad_per_s(rpm),
+            ..Inputs::default()
+        };
+        sim.set_inputs(inputs).unwrap();
+        let f = bearing::model::characteristic_frequencies(&params, inputs.shaft_speed.abs());
+        let expected = (f.bpfi, f.bpfo, f.ftf, f.bsf);
+        let o = sim.outputs();
+        assert_eq!((o.bpfi, o.bpfo, o.ftf, o.bsf), expected, "{rpm} rpm");
+        sim.advance_to(sim.time() + DT).unwrap();
+        let o = Simulation::from_snapshot(sim.snapshot()).unwrap().outputs();
+        assert_eq!(
+            (o.bpfi, o.bpfo, o.ftf, o.bsf),
+            expected,
+            "{rpm} rpm, restored"
+        );
+    }
+}
