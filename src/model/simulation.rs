@@ -138,6 +138,19 @@ pub struct Simulation {
     frequencies: CharacteristicFrequencies,
 }
 
+/// |(x, y)|: the square root of the squares (an instruction, where libm's `hypot` costs about 50
+/// a point; within an ulp of it), `hypot` where the squares overflowed or came near the subnormal
+/// range (and for 0 and NaN).
+#[inline(always)]
+fn magnitude([x, y]: [f64; 2]) -> f64 {
+    let m = (x * x + y * y).sqrt();
+    if m > 1e-150 && m < f64::INFINITY {
+        m
+    } else {
+        x.hypot(y)
+    }
+}
+
 /// The characteristic frequencies the outputs give: magnitudes, since a reverse-running shaft
 /// passes its defect just as often.
 fn output_frequencies(params: &BearingParams, inputs: &Inputs) -> CharacteristicFrequencies {
@@ -415,7 +428,7 @@ impl Simulation {
             ay: a[1],
             contact_force_x: contact.force[0],
             contact_force_y: contact.force[1],
-            contact_force: contact.force[0].hypot(contact.force[1]),
+            contact_force: magnitude(contact.force),
             max_ball_load: contact.max_ball_load,
             loaded_balls: contact.loaded_balls,
             defect_excitation: contact.defect_excitation,
@@ -572,6 +585,34 @@ impl Simulation {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_magnitude_is_hypot_to_an_ulp_and_hypot_at_the_extremes() {
+        // A grid of forces of both signs, about 1e-4 to 1e6 N, off any round value.
+        let scales = (0..100).map(|k| 1e-3 * 1.18_f64.powi(k) * std::f64::consts::E);
+        for (i, scale) in scales.enumerate() {
+            for j in -50..50 {
+                let force = [
+                    scale * (i as f64 - 49.7),
+                    scale * f64::from(j) * 0.731 + 1e-3,
+                ];
+                let (m, h) = (magnitude(force), force[0].hypot(force[1]));
+                assert!(
+                    (m - h).abs() <= f64::EPSILON * h,
+                    "{force:?}: {m} against {h}"
+                );
+            }
+        }
+        for force in [
+            [1e200, 3e199],
+            [-1e-200, 1e-201],
+            [0.0, -0.0],
+            [3.0, f64::INFINITY],
+        ] {
+            assert_eq!(magnitude(force), force[0].hypot(force[1]), "{force:?}");
+        }
+        assert!(magnitude([f64::NAN, 1.0]).is_nan());
+    }
 
     #[test]
     fn ball_loads_agree_with_the_contact_outputs() {
