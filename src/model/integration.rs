@@ -195,7 +195,7 @@ impl Anchor {
     }
 
     /// The place at `time` and (θ_s, θ_c), the anchor moved there first when out of reach.
-    #[inline]
+    #[inline(always)]
     pub(super) fn place(
         &mut self,
         model: &BearingModel,

@@ -286,10 +286,12 @@ impl Simulation {
 
     /// Sets the inputs, held from now on. An invalid set is refused and changes nothing.
     pub fn set_inputs(&mut self, inputs: Inputs) -> Result<(), ModelError> {
-        inputs.validate(self.model.params())?;
+        // The inputs in force were validated (a NaN is never equal): a host's repeated set of
+        // them, at every step, costs a comparison.
         if inputs == self.inputs {
             return Ok(());
         }
+        inputs.validate(self.model.params())?;
         if inputs.defect_width != self.inputs.defect_width {
             self.model.set_defect_width(inputs.defect_width)?;
         }
