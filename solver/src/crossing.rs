@@ -166,7 +166,8 @@ pub struct CrossingMemory<const N: usize> {
     /// Controller memory for pieces of the rough kind: a piece of one kind starts from the last
     /// step of the previous piece of its kind, which met the same dynamics.
     pub rough: Controller,
-    /// The last accepted step, while the system it was computed for is in force.
+    /// The last accepted step, while the system it was computed for is in force. Finite, as
+    /// every accepted step is (a restored one must be checked before use).
     pub segment: Option<Segment<N>>,
 }
 
@@ -273,6 +274,8 @@ impl<const N: usize, S: StepPair, R: StepPair> Crossing<N, S, R> {
         if let Some(state) = self.covered(t_now, t_end) {
             return Ok(state);
         }
+        // The end of an accepted step is finite (the verdict on its trial checked it, and a
+        // restored memory is checked before use), a fresh start's derivative not yet.
         let (mut t, mut y, mut k1) = match self.memory.segment {
             Some(seg) if seg.t0 <= t_now && t_now <= seg.t1 => (seg.t1, seg.y1, seg.f1),
             _ => {
@@ -282,12 +285,14 @@ impl<const N: usize, S: StepPair, R: StepPair> Crossing<N, S, R> {
                     q: now.v,
                     v: system.acceleration(t_now, &now.q, &now.v),
                 };
+                if !is_finite(&f) {
+                    return Err(SolverError::NonFinite {
+                        time_reached: t_now,
+                    });
+                }
                 (t_now, *now, f)
             }
         };
-        if !is_finite(&k1) {
-            return Err(SolverError::NonFinite { time_reached: t });
-        }
         let weights: [(f64, f64); N] = std::array::from_fn(|k| system.tolerance_weights(k));
         let damping_rate = system.uniform_damping_rate().unwrap_or(f64::NAN);
         let mut piece = landings.next_after(t);

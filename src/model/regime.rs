@@ -283,16 +283,17 @@ impl<const N: usize> RegimeSolver<N> {
                 cap: *budget,
             });
         }
-        let between_passes = bearing.time_between_passes();
+        // The Nyström pairs have no shortest stretch: no divisions for the time between passes.
+        let shortest = self.solver.shortest_smooth_stretch();
         let mut landings = PassLandings {
             bearing,
             events,
             pending: None,
             horizon,
             sliver,
-            all_rough: between_passes < self.solver.shortest_smooth_stretch(),
-            // Infinite when healthy (a defect of no depth still has events) or at rest.
-            lattice_knows_passes: between_passes.is_finite(),
+            all_rough: shortest > 0.0 && bearing.time_between_passes() < shortest,
+            // A defect of no depth still has events.
+            lattice_knows_passes: !bearing.model().defect().is_healthy(),
             contacts: None,
         };
         *motion = match &mut self.solver {
@@ -337,7 +338,8 @@ struct PassLandings<'a, I> {
     /// Passes too close for the high-order pair to pay: every piece is low-order.
     all_rough: bool,
     /// A piece is rough if the event lattice says a ball is inside before the event that
-    /// ends it (false when healthy or at rest: then the orientation at the middle decides).
+    /// ends it (false when healthy: then the orientation at the middle decides, as it does
+    /// when the lattice has no events).
     lattice_knows_passes: bool,
     /// The balls' geometry, to land on contact changes (None with slip).
     contacts: Option<Option<ContactGeometry>>,
