@@ -206,14 +206,50 @@ impl StageWeights for [(usize, f64)] {
     }
 }
 
-/// Σ_j w_j k_j over the (w_j, k_j) of `terms`, positions and velocities by [`lane_sums`].
+/// Σ_j w_j k_j over the (w_j, k_j) of `terms`, as [`lane_sums`] sums, but over the 2N values
+/// (q, then v) of each term as one sequence: with N odd the last position and the first
+/// velocity share a vector register instead of each taking a scalar loop of its own (the
+/// housing's five degrees of freedom: five vector loops instead of four and two scalar ones).
 #[inline(always)]
 fn weighted_sums<'k, const N: usize>(
     terms: impl Iterator<Item = (f64, &'k Derivative<N>)> + Clone,
 ) -> Derivative<N> {
-    MotionState {
-        q: lane_sums(terms.clone().map(|(w, k)| (w, &k.q))),
-        v: lane_sums(terms.map(|(w, k)| (w, &k.v))),
+    use wide::f64x2;
+    let mut out = MotionState {
+        q: [0.0; N],
+        v: [0.0; N],
+    };
+    let mut m = 0;
+    while m < 2 * N {
+        let mut sum = f64x2::ZERO;
+        for (w, k) in terms.clone() {
+            sum += f64x2::splat(w) * f64x2::new([flat(k, m), flat(k, m + 1)]);
+        }
+        let [low, high] = sum.to_array();
+        *flat_mut(&mut out, m) = low;
+        *flat_mut(&mut out, m + 1) = high;
+        m += 2;
+    }
+    out
+}
+
+/// The m-th of a state's 2N values: q_m, then v_{m−N}.
+#[inline(always)]
+fn flat<const N: usize>(y: &MotionState<N>, m: usize) -> f64 {
+    if m < N {
+        y.q[m]
+    } else {
+        y.v[m - N]
+    }
+}
+
+/// [`flat`], to write.
+#[inline(always)]
+fn flat_mut<const N: usize>(y: &mut MotionState<N>, m: usize) -> &mut f64 {
+    if m < N {
+        &mut y.q[m]
+    } else {
+        &mut y.v[m - N]
     }
 }
 
@@ -260,26 +296,31 @@ pub(super) fn error_norm_over<W: StageWeights + ?Sized, const N: usize>(
     let h = start.h;
     let estimate = e.sums(k);
     let low = e_low.map(|low| low.sums(k));
-    let (mut sq, mut sv) = ([0.0; N], [0.0; N]);
+    let mut scales = MotionState {
+        q: [0.0; N],
+        v: [0.0; N],
+    };
     for i in 0..N {
-        (sq[i], sv[i]) = start.scale.scale(i, start.y, y_new);
+        (scales.q[i], scales.v[i]) = start.scale.scale(i, start.y, y_new);
     }
-    // Per component ((f x_q)/s_q)² + ((f x_v)/s_v)², two components to a vector register (f = 1
-    // changes no bit); the sums over the components stay in component order.
+    // Per component ((f x_q)/s_q)² + ((f x_v)/s_v)² (f = 1 changes no bit): the quotients'
+    // squares two of the 2N values to a vector register, as in [`weighted_sums`]; the sums over
+    // the components stay in component order.
     let squares = |d: &Derivative<N>, f: f64| -> [f64; N] {
-        let pair = |x: &[f64; N], i: usize| f64x2::new([x[i], x[i + 1]]);
-        let mut out = [0.0; N];
-        let mut i = 0;
-        while i + 1 < N {
-            let q = f64x2::splat(f) * pair(&d.q, i) / pair(&sq, i);
-            let v = f64x2::splat(f) * pair(&d.v, i) / pair(&sv, i);
-            out[i..i + 2].copy_from_slice(&(q * q + v * v).to_array());
-            i += 2;
+        let pair = |x: &MotionState<N>, m: usize| f64x2::new([flat(x, m), flat(x, m + 1)]);
+        let mut each = MotionState {
+            q: [0.0; N],
+            v: [0.0; N],
+        };
+        let mut m = 0;
+        while m < 2 * N {
+            let x = f64x2::splat(f) * pair(d, m) / pair(&scales, m);
+            let [low, high] = (x * x).to_array();
+            *flat_mut(&mut each, m) = low;
+            *flat_mut(&mut each, m + 1) = high;
+            m += 2;
         }
-        if i < N {
-            out[i] = (f * d.q[i] / sq[i]).powi(2) + (f * d.v[i] / sv[i]).powi(2);
-        }
-        out
+        std::array::from_fn(|i| each.q[i] + each.v[i])
     };
     let (mut sum, mut sum_low) = (0.0, 0.0);
     match low {
@@ -336,10 +377,25 @@ pub(super) fn stage_state_over<const N: usize>(
 /// y + h d.
 #[inline(always)]
 fn advanced<const N: usize>(y: &MotionState<N>, h: f64, d: &Derivative<N>) -> MotionState<N> {
+    use wide::f64x2;
     let mut out = *y;
-    for i in 0..N {
-        out.q[i] += h * d.q[i];
-        out.v[i] += h * d.v[i];
+    if N % 2 == 0 {
+        // Measured: with N even (the paper model's two degrees of freedom) the component loop
+        // is cheaper, since the evaluation takes a vector stage state apart again; with N odd
+        // (the housing's five) the vector form is (docs/PERFORMANCE.md, "the housing's cost").
+        for i in 0..N {
+            out.q[i] += h * d.q[i];
+            out.v[i] += h * d.v[i];
+        }
+        return out;
+    }
+    let pair = |x: &MotionState<N>, m: usize| f64x2::new([flat(x, m), flat(x, m + 1)]);
+    let mut m = 0;
+    while m < 2 * N {
+        let [low, high] = (pair(y, m) + f64x2::splat(h) * pair(d, m)).to_array();
+        *flat_mut(&mut out, m) = low;
+        *flat_mut(&mut out, m + 1) = high;
+        m += 2;
     }
     out
 }
@@ -783,15 +839,42 @@ mod tests {
             error_norm_matches_the_scalar_one::<2>(seed);
             error_norm_matches_the_scalar_one::<3>(seed);
             error_norm_matches_the_scalar_one::<4>(seed);
+            error_norm_matches_the_scalar_one::<5>(seed);
         }
     }
 
+    /// The vector sums and y + h d for `N` components.
+    fn vector_forms_match_scalar_ones<const N: usize>() {
+        vector_sums_match_scalar_ones::<N>();
+        stage_state_matches_the_scalar_one::<N>();
+    }
+
     #[test]
-    fn vector_sums_are_the_scalar_sums_bit_for_bit() {
-        vector_sums_match_scalar_ones::<1>();
-        vector_sums_match_scalar_ones::<2>();
-        vector_sums_match_scalar_ones::<3>();
-        vector_sums_match_scalar_ones::<4>();
+    fn vector_sums_and_stage_states_are_the_scalar_ones_bit_for_bit() {
+        vector_forms_match_scalar_ones::<1>();
+        vector_forms_match_scalar_ones::<2>();
+        vector_forms_match_scalar_ones::<3>();
+        vector_forms_match_scalar_ones::<4>();
+        vector_forms_match_scalar_ones::<5>();
+    }
+
+    /// y + h d against one component at a time, for `N` components.
+    fn stage_state_matches_the_scalar_one<const N: usize>() {
+        let value =
+            |j: usize, i: usize| ((j * 3 + i * 5) as f64 * 0.29).sin() * 10f64.powi(i as i32);
+        let state = |j: usize| MotionState::<N> {
+            q: std::array::from_fn(|i| value(j, i)),
+            v: std::array::from_fn(|i| -value(j + 1, i)),
+        };
+        for (j, h) in [1e-6, 3.7e-4, 0.2].into_iter().enumerate() {
+            let (y, d) = (state(j), state(j + 4));
+            let stepped = stage_state(&y, h, &[1.0], std::slice::from_ref(&d));
+            for i in 0..N {
+                let (q, v) = (y.q[i] + h * (1.0 * d.q[i]), y.v[i] + h * (1.0 * d.v[i]));
+                assert_eq!(stepped.q[i].to_bits(), q.to_bits(), "q{i} of {N}");
+                assert_eq!(stepped.v[i].to_bits(), v.to_bits(), "v{i} of {N}");
+            }
+        }
     }
 
     #[test]
