@@ -184,17 +184,7 @@ impl DefectEvents {
         // Only ψ modulo the pitch matters. Reduced, the lattice indices stay small, so stepping
         // one index always moves ψ (at |ψ0|/pitch > 2^53 `k + 1 == k` and `next` never ended).
         let psi0 = reduce_angle(psi0, pitch);
-        let (next_entry, next_exit) = if direction > 0.0 {
-            (
-                (psi0 / pitch).floor() + 1.0,
-                ((psi0 - defect_angle) / pitch).floor() + 1.0,
-            )
-        } else {
-            (
-                (psi0 / pitch).ceil() - 1.0,
-                ((psi0 - defect_angle) / pitch).ceil() - 1.0,
-            )
-        };
+        let (next_entry, next_exit) = first_indices(psi0, pitch, defect_angle, direction);
         Self {
             t0,
             t1,
@@ -219,6 +209,36 @@ impl DefectEvents {
     pub fn inside_before_last(&self) -> Option<bool> {
         self.last_is_exit
             .map(|exit| self.defect_angle >= self.pitch || exit == (self.rate > 0.0))
+    }
+}
+
+/// The lattice indices (entry, exit) of the first events from ψ0 in `direction` (±1):
+/// ⌊ψ0/p⌋ + 1 and ⌊(ψ0 − φ)/p⌋ + 1 rising, ⌈ψ0/p⌉ − 1 and ⌈(ψ0 − φ)/p⌉ − 1 falling. For a reduced
+/// ψ0 ∈ [0, p] and φ < p the quotients lie in [0, 1] and [−1, 1] (rounding is monotone and the
+/// bounds are representable), so each floor or ceiling is one of two or three integers, told by
+/// comparisons, without the `floor`/`ceil` calls (about 17 instructions each without SSE4.1). A
+/// zero's sign is lost in the ± 1 either way.
+#[inline]
+fn first_indices(psi0: f64, pitch: f64, defect_angle: f64, direction: f64) -> (f64, f64) {
+    let (entry, exit) = (psi0 / pitch, (psi0 - defect_angle) / pitch);
+    let reduced = (0.0..=pitch).contains(&psi0) && defect_angle < pitch;
+    match (reduced, direction > 0.0) {
+        (true, true) => (
+            if entry >= 1.0 { 2.0 } else { 1.0 },
+            if exit < 0.0 { 0.0 } else { 1.0 },
+        ),
+        (true, false) => (
+            if entry > 0.0 { 0.0 } else { -1.0 },
+            if exit > 0.0 {
+                0.0
+            } else if exit > -1.0 {
+                -1.0
+            } else {
+                -2.0
+            },
+        ),
+        (false, true) => (entry.floor() + 1.0, exit.floor() + 1.0),
+        (false, false) => (entry.ceil() - 1.0, exit.ceil() - 1.0),
     }
 }
 
@@ -440,6 +460,30 @@ mod tests {
         assert!((g.excitation(g.angle / 2.0) - g.max_depth).abs() < 1e-18);
         assert!(g.excitation(g.angle * 1.0001) == 0.0);
         assert!(g.excitation(g.angle * 0.25) > 0.0);
+    }
+
+    #[test]
+    fn first_indices_are_the_floors_and_ceilings() {
+        let pitch = TAU / 9.0;
+        let below = |x: f64| f64::from_bits(x.to_bits() - 1);
+        for defect_angle in [1e-9, 0.011659, 0.3, below(pitch)] {
+            let mut psis = vec![0.0, -0.0, pitch, below(pitch), f64::MIN_POSITIVE];
+            psis.extend([defect_angle, below(defect_angle), defect_angle + 1e-17]);
+            psis.extend((1..4000).map(|k| pitch * f64::from(k) / 4000.0));
+            for psi0 in psis {
+                let (entry, exit) = (psi0 / pitch, (psi0 - defect_angle) / pitch);
+                for (direction, expected) in [
+                    (1.0, (entry.floor() + 1.0, exit.floor() + 1.0)),
+                    (-1.0, (entry.ceil() - 1.0, exit.ceil() - 1.0)),
+                ] {
+                    let got = first_indices(psi0, pitch, defect_angle, direction);
+                    assert_eq!(got, expected, "ψ0 {psi0:e} φ {defect_angle:e} {direction}");
+                }
+            }
+        }
+        // Outside the reduced range, and a defect as wide as the pitch: the library forms.
+        assert_eq!(first_indices(7.5, 0.5, 0.2, 1.0), (16.0, 15.0));
+        assert_eq!(first_indices(0.3, 0.5, 0.6, -1.0), (0.0, -1.0));
     }
 
     #[test]
