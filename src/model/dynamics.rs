@@ -26,19 +26,25 @@ const MAX_BALLS: usize = BALL_COUNT_RANGE.1 as usize;
 /// the rounding of Δ_i (about 1e-15 rad).
 const PAST_DEFECT_MARGIN: f64 = 1e-12;
 
+/// The directions of two balls relative to ball 1, (cos, sin) of 2π(i−1)/Z: as the two
+/// cosines and the two sines, for both balls' loads at once, and as each ball's (cos, sin), for
+/// the sum ball by ball. One table, so that the contact force's loop walks one pointer.
+#[derive(Clone, Copy, Debug)]
+struct BallPair {
+    cos: f64x2,
+    sin: f64x2,
+    direction: [f64x2; 2],
+}
+
 /// The bearing's derived constants: stiffness, ball directions, defect geometry.
 #[derive(Clone, Debug)]
 pub struct BearingModel {
     params: BearingParams,
     /// Effective ball stiffness K \[N/m^1.5\].
     stiffness: f64,
-    /// (cos, sin) of 2π(i−1)/Z, zero past Z: ball directions relative to ball 1, rotated per
+    /// The directions of balls (2j, 2j + 1) relative to ball 1, zero past Z: rotated per
     /// evaluation instead of calling sin/cos per ball.
-    direction: [f64x2; MAX_BALLS],
-    /// The cosines of `direction` of balls (2j, 2j + 1) as one vector, for two balls at once.
-    pair_cos: [f64x2; MAX_BALLS / 2],
-    /// The sines, as `pair_cos`.
-    pair_sin: [f64x2; MAX_BALLS / 2],
+    ball_pairs: [BallPair; MAX_BALLS / 2],
     /// Balls (2j, 2j + 1)'s nominal defect phase is Δ_1 minus this \[rad\]: NaN for a ball that
     /// never meets the defect and past Z.
     pair_phase_offset: [f64x2; MAX_BALLS / 2],
@@ -213,12 +219,16 @@ impl BearingModel {
                 DefectLocation::Ball => f64::NAN,
             };
         }
+        let (pair_cos, pair_sin) = (pair(&offset_cos), pair(&offset_sin));
+        let direction = |i: usize| f64x2::new([offset_cos[i], offset_sin[i]]);
         let mut model = Self {
             params,
             stiffness,
-            direction: std::array::from_fn(|i| f64x2::new([offset_cos[i], offset_sin[i]])),
-            pair_cos: pair(&offset_cos),
-            pair_sin: pair(&offset_sin),
+            ball_pairs: std::array::from_fn(|j| BallPair {
+                cos: pair_cos[j],
+                sin: pair_sin[j],
+                direction: [direction(2 * j), direction(2 * j + 1)],
+            }),
             pair_phase_offset: pair(&phase_offset),
             offset_angle,
             balls_per_radian: 1.0 / pitch,
@@ -331,6 +341,12 @@ impl BearingModel {
             shaft_sin,
             defect_delta,
         }
+    }
+
+    /// (cos, sin) of ball i's direction relative to ball 1 (from 0; zero past Z).
+    #[inline(always)]
+    fn ball_direction(&self, i: usize) -> f64x2 {
+        self.ball_pairs[i / 2].direction[i % 2]
     }
 
     /// Δ_i of a ball at its cage position, in [0, 2π) (race defects; a ball defect's phase is
@@ -525,19 +541,22 @@ impl BearingModel {
         let (along2, across2) = (f64x2::splat(along), f64x2::splat(across));
         let (k2, clearance2) = (f64x2::splat(k), f64x2::splat(clearance));
         let mut sum = f64x2::ZERO;
-        for ((oc, os), directions) in self.pair_cos[..pairs]
-            .iter()
-            .zip(&self.pair_sin[..pairs])
-            .zip(self.direction.chunks_exact(2))
-        {
+        for pair in &self.ball_pairs[..pairs] {
             // Two balls' loads at once, then summed ball by ball (along and across in the two
             // lanes) in ball order, as the scalar sum: the same rounding, the same bits. A
             // padded ball past Z has direction (0, 0) and load 0, and adds an exact +0.0.
+            let raw = along2 * pair.cos + across2 * pair.sin - clearance2;
+            // Neither ball in contact (raw <= 0 or NaN): both loads are +0, and adding ±0
+            // changes no sum (see `sum_slipped_pairs`). Skipped, which also shortens the chain
+            // of dependent additions, the latency of the evaluation.
+            if !raw.simd_gt(f64x2::ZERO).any() {
+                continue;
+            }
             // fast_max(raw, 0) is `if raw > 0 { raw } else { 0 }`, NaN included.
-            let overlap = (along2 * *oc + across2 * *os - clearance2).fast_max(f64x2::ZERO);
+            let overlap = raw.fast_max(f64x2::ZERO);
             let q = (k2 * overlap * overlap.sqrt()).to_array();
-            sum += f64x2::splat(q[0]) * directions[0];
-            sum += f64x2::splat(q[1]) * directions[1];
+            sum += f64x2::splat(q[0]) * pair.direction[0];
+            sum += f64x2::splat(q[1]) * pair.direction[1];
         }
         let [f_along, f_across] = sum.to_array();
         if self.no_ball_in_defect(o) {
@@ -561,7 +580,7 @@ impl BearingModel {
         let (k, clearance) = (self.stiffness, self.params.radial_clearance);
         let [mut f_along, mut f_across] = healthy;
         self.for_each_defect_ball(o, |i, h| {
-            let [oc, os] = self.direction[i].to_array();
+            let [oc, os] = self.ball_direction(i).to_array();
             let healthy = (along * oc + across * os - clearance).max(0.0);
             let faulty = (healthy - h).max(0.0);
             let dq = k * (faulty * faulty.sqrt() - healthy * healthy.sqrt());
@@ -673,7 +692,8 @@ impl BearingModel {
     /// that `apart` was made for (see [`Self::apart_below`]; NaN is never apart).
     #[inline(always)]
     pub(super) fn pair_apart(&self, j: usize, along: f64x2, across: f64x2, apart: f64x2) -> bool {
-        let nominal = along * self.pair_cos[j] + across * self.pair_sin[j];
+        let pair = &self.ball_pairs[j];
+        let nominal = along * pair.cos + across * pair.sin;
         nominal.simd_lt(apart).all()
     }
 
@@ -827,6 +847,46 @@ mod tests {
             kept > 10_000 && marked < 2 * kept,
             "{kept} kept, {marked} marked"
         );
+    }
+
+    #[test]
+    fn healthy_contact_force_is_the_sum_over_every_ball_to_the_bit() {
+        // Pairs out of contact are skipped; the sum over every ball in ball order, loads of +0
+        // included, must give the same bits (NaN displacements too).
+        let (mut skipped, mut summed) = (0, 0);
+        for z in [3, 9, 10, 64] {
+            let p = BearingParams {
+                ball_count: z,
+                ..Default::default()
+            };
+            let m = BearingModel::new(p, 0.0).unwrap();
+            for k in 0..3000 {
+                let shaft = 0.0137 * k as f64;
+                let o = m.orientation(shaft, 0.4 * shaft);
+                let r = [0.0, 15e-6, 21e-6, 40e-6, f64::NAN][k % 5];
+                let (x, y) = (r * (0.01 * k as f64).cos(), r * (0.01 * k as f64).sin());
+                let (along, across) = to_cage_frame(&o, x, y);
+                let (mut f_along, mut f_across) = (0.0, 0.0);
+                for i in 0..z as usize {
+                    let [oc, os] = m.ball_direction(i).to_array();
+                    let raw = along * oc + across * os - p.radial_clearance;
+                    let overlap = if raw > 0.0 { raw } else { 0.0 };
+                    let q = m.stiffness() * overlap * overlap.sqrt();
+                    f_along += q * oc;
+                    f_across += q * os;
+                    summed += usize::from(raw > 0.0);
+                    skipped += usize::from(raw <= 0.0);
+                }
+                let slow = from_cage_frame(&o, f_along, f_across);
+                let fast = m.contact_force(&o, x, y);
+                assert_eq!(
+                    fast.map(f64::to_bits),
+                    slow.map(f64::to_bits),
+                    "Z {z}, k {k}"
+                );
+            }
+        }
+        assert!(skipped > 10_000 && summed > 10_000, "{skipped} {summed}");
     }
 
     #[test]

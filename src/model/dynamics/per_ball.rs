@@ -70,7 +70,7 @@ impl BearingModel {
         let healthy = self.defect.is_healthy();
         let z = p.ball_count as usize;
         for i in 0..z {
-            let [oc, os] = self.direction[i].to_array();
+            let [oc, os] = self.ball_direction(i).to_array();
             let (c, s, h) = match slip {
                 None => (
                     cb * oc - sb * os,
@@ -142,7 +142,7 @@ impl BearingModel {
                         return None;
                     }
                     let (oc, os, h) = balls.pair(j);
-                    Some((oc, os, h.unwrap_or(f64x2::ZERO)))
+                    Some((oc, os, h))
                 })
             }
         }
@@ -170,11 +170,11 @@ impl BearingModel {
                 let d = delta(j);
                 (d.simd_ge(f64x2::ZERO) & d.simd_le(angle)).any()
             });
-        let direction = |j: usize| (self.pair_cos[j], self.pair_sin[j]);
+        let direction = |j: usize| (self.ball_pairs[j].cos, self.ball_pairs[j].sin);
         if !any_inside {
             return self.sum_ball_pairs(o, x, y, pairs, |j| {
                 let (oc, os) = direction(j);
-                Some((oc, os, f64x2::ZERO))
+                Some((oc, os, None))
             });
         }
         let mut excitation = [f64x2::ZERO; MAX_BALLS / 2];
@@ -183,13 +183,15 @@ impl BearingModel {
         }
         self.sum_ball_pairs(o, x, y, pairs, |j| {
             let (oc, os) = direction(j);
-            Some((oc, os, excitation[j]))
+            Some((oc, os, Some(excitation[j])))
         })
     }
 
     /// The contact state from `pair(j)`: the directions of balls (2j, 2j + 1) relative to ball
-    /// 1's nominal position and their H (see [`Self::nominal_contact_state`]), `None` for a
-    /// pair that changes nothing (no load, no H).
+    /// 1's nominal position and their H, `None` for H = 0 in both (see
+    /// [`Self::nominal_contact_state`]); `None` for a pair that changes nothing (no load, no
+    /// H). A pair with H = 0 whose balls are both out of contact changes nothing either (loads
+    /// +0, no count, H +0), so it is skipped once its overlaps are known.
     #[inline(always)]
     fn sum_ball_pairs(
         &self,
@@ -197,7 +199,7 @@ impl BearingModel {
         x: f64,
         y: f64,
         pairs: usize,
-        pair: impl Fn(usize) -> Option<(f64x2, f64x2, f64x2)>,
+        pair: impl Fn(usize) -> Option<(f64x2, f64x2, Option<f64x2>)>,
     ) -> ContactState {
         let (cb, sb) = (f64x2::splat(o.ball_cos), f64x2::splat(o.ball_sin));
         let (x2, y2) = (f64x2::splat(x), f64x2::splat(y));
@@ -211,13 +213,21 @@ impl BearingModel {
             };
             let c = cb * oc - sb * os;
             let s = sb * oc + cb * os;
-            let overlap = x2 * c + y2 * s - clearance - h;
+            // x − (+0) is x, −0 and NaN included: an H of 0 is not subtracted.
+            let mut overlap = x2 * c + y2 * s - clearance;
+            match h {
+                Some(h) => overlap -= h,
+                None if !overlap.simd_gt(f64x2::ZERO).any() => continue,
+                None => {}
+            }
             let contact = overlap.fast_max(f64x2::ZERO);
             let q = (k * contact * contact.sqrt()).to_array();
             let (c, s, overlap) = (c.to_array(), s.to_array(), overlap.to_array());
-            let h = h.to_array();
+            let h = h.map(f64x2::to_array);
             for lane in 0..2 {
-                out.defect_excitation = out.defect_excitation.max(h[lane]);
+                if let Some(h) = h {
+                    out.defect_excitation = out.defect_excitation.max(h[lane]);
+                }
                 force += f64x2::splat(q[lane]) * f64x2::new([c[lane], s[lane]]);
                 // A load is never NaN or −0.0: this is f64::max.
                 if q[lane] > out.max_ball_load {
