@@ -2,8 +2,10 @@
 //! a pair (Hairer, Nørsett & Wanner, "Solving ODEs I", section II.4, and the DOPRI5 and DOP853
 //! codes), the verdict on each trial step, and landing on the end of an interval.
 
-use super::adaptive::{is_finite, Trial};
-use super::{SolverError, SolverStats};
+use wide::f64x2;
+
+use super::adaptive::Trial;
+use super::{MotionState, SolverError, SolverStats};
 
 /// Safety factor of the step-size update.
 const SAFETY: f64 = 0.9;
@@ -79,7 +81,7 @@ impl StepSizer {
         stats: &mut SolverStats,
     ) -> Result<f64, f64> {
         let err = trial.error;
-        if !(err.is_finite() && is_finite(&trial.y) && is_finite(&trial.f)) {
+        if !(err.is_finite() && all_finite([&trial.y, &trial.f])) {
             // A trial that blew up: shrink hard and retry.
             stats.rejected += 1;
             self.last_rejected = true;
@@ -106,6 +108,28 @@ impl StepSizer {
     }
 }
 
+/// Whether every component of `states` is finite: x·0 is ±0 for a finite x and NaN for an
+/// infinite or NaN one, and a sum of such products is ±0 only if all are, so one comparison
+/// replaces a test and a branch per component; two components to a vector register.
+#[inline(always)]
+fn all_finite<const N: usize>(states: [&MotionState<N>; 2]) -> bool {
+    let (mut pairs, mut single) = (f64x2::ZERO, 0.0);
+    for state in states {
+        for x in [&state.q, &state.v] {
+            let mut i = 0;
+            while i + 1 < N {
+                pairs += f64x2::new([x[i], x[i + 1]]) * f64x2::ZERO;
+                i += 2;
+            }
+            if i < N {
+                single += x[i] * 0.0;
+            }
+        }
+    }
+    let [a, b] = pairs.to_array();
+    a + b + single == 0.0
+}
+
 /// The step from t with proposal h toward `end`: shortened (or stretched by at most 1 %) to
 /// land on `end` exactly rather than leave a sliver. Returns (h, t_new, whether it lands).
 #[inline]
@@ -128,4 +152,40 @@ pub(crate) fn check_step_size(t: f64, h: f64) -> Result<(), SolverError> {
         });
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::adaptive::is_finite;
+
+    fn check<const N: usize>() {
+        let finite: MotionState<N> = MotionState {
+            q: std::array::from_fn(|i| 1.5 - i as f64),
+            v: std::array::from_fn(|i| if i % 2 == 0 { -0.0 } else { 1e300 }),
+        };
+        assert!(all_finite([&finite, &finite]));
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for k in 0..4 * N {
+                let (mut y, mut f) = (finite, finite);
+                let target = if k < 2 * N { &mut y } else { &mut f };
+                let i = k % N;
+                if (k / N) % 2 == 0 {
+                    target.q[i] = bad;
+                } else {
+                    target.v[i] = bad;
+                }
+                assert!(!all_finite([&y, &f]), "N {N} component {k} {bad}");
+                assert_eq!(all_finite([&y, &f]), is_finite(&y) && is_finite(&f));
+            }
+        }
+    }
+
+    #[test]
+    fn the_finiteness_test_finds_every_non_finite_component() {
+        check::<1>();
+        check::<2>();
+        check::<3>();
+        check::<5>();
+    }
 }
