@@ -222,18 +222,73 @@ impl<'a, const N: usize> NystromStep<'a, N> {
             f_new.q[i] = y_new.v[i];
             f_new.v[i] = g1[i] - 2.0 * alpha * y_new.v[i];
         }
-        let mut sum = 0.0;
-        for i in 0..N {
-            let (du, dw) = (h * h * du[i], h * dw[i]);
-            let (sq, sv) = start.scale.scale(i, start.y, &y_new);
-            sum += (decay * du / sq).powi(2) + (decay * (dw - alpha * du) / sv).powi(2);
-        }
+        let sum = error_squares(start, &y_new, (&du, &dw), decay, alpha);
         Trial {
             error: weight * (sum / (2 * N) as f64).sqrt(),
             y: y_new,
             f: f_new,
         }
     }
+}
+
+/// The sum over the components of the squared scaled errors of position and velocity, from
+/// the damping-free estimates δu = h² Σ e_j F_j and δw = h Σ e'_j F_j (`sums`, before the
+/// factors h² and h): e^{−αh} δu over s_q, e^{−αh} (δw − α δu) over s_v. Two components to a
+/// vector register, each lane the scalar form of [`scalar_error_square`], the components
+/// summed in order. The lanes' `max` is `maxpd`, which differs from `f64::max` only for a NaN
+/// of the new state, whose trial is rejected whatever its error.
+#[inline(always)]
+fn error_squares<const N: usize>(
+    start: &StepStart<N>,
+    y_new: &MotionState<N>,
+    sums: (&[f64; N], &[f64; N]),
+    decay: f64,
+    alpha: f64,
+) -> f64 {
+    let (h, y, scale) = (start.h, start.y, start.scale);
+    let settings = scale.settings;
+    let mut sum = 0.0;
+    let mut i = 0;
+    while i + 1 < N {
+        let pair = |x: &[f64; N]| f64x2::new([x[i], x[i + 1]]);
+        let largest = |a: &[f64; N], b: &[f64; N]| pair(a).abs().fast_max(pair(b).abs());
+        let weights = |k: fn(&(f64, f64)) -> f64| {
+            f64x2::new([k(&scale.weights[i]), k(&scale.weights[i + 1])])
+        };
+        let sq = f64x2::splat(settings.atol_position) * weights(|w| w.0)
+            + f64x2::splat(settings.rtol) * largest(&y.q, &y_new.q);
+        let sv = f64x2::splat(settings.atol_velocity) * weights(|w| w.1)
+            + f64x2::splat(settings.rtol) * largest(&y.v, &y_new.v);
+        let du = f64x2::splat(h * h) * pair(sums.0);
+        let dw = f64x2::splat(h) * pair(sums.1);
+        let decay = f64x2::splat(decay);
+        let position = decay * du / sq;
+        let velocity = decay * (dw - f64x2::splat(alpha) * du) / sv;
+        let [first, second] = (position * position + velocity * velocity).to_array();
+        sum += first;
+        sum += second;
+        i += 2;
+    }
+    if i < N {
+        sum += scalar_error_square(start, y_new, (sums.0[i], sums.1[i]), i, decay, alpha);
+    }
+    sum
+}
+
+/// Component `i`'s term of [`error_squares`], one component at a time.
+#[inline(always)]
+fn scalar_error_square<const N: usize>(
+    start: &StepStart<N>,
+    y_new: &MotionState<N>,
+    (du, dw): (f64, f64),
+    i: usize,
+    decay: f64,
+    alpha: f64,
+) -> f64 {
+    let h = start.h;
+    let (du, dw) = (h * h * du, h * dw);
+    let (sq, sv) = start.scale.scale(i, start.y, y_new);
+    (decay * du / sq).powi(2) + (decay * (dw - alpha * du) / sv).powi(2)
 }
 
 /// Dormand & Prince's RKN6(4)6: sixth-order solution, fourth-order estimate, six stages of which
@@ -774,6 +829,52 @@ mod tests {
         let (y, error, _) =
             fixed_steps::<Nystrom<Rkn6>, 1, _>(&osc, MotionState { q: [1.0], v: [0.0] }, 0.1, 1);
         assert!(y.q[0].is_nan() && error.is_nan());
+    }
+
+    /// The paired error sum is the one-component loop's to the bit (two components: one
+    /// register; three: a register and the one-component remainder).
+    fn error_squares_match<const N: usize>() {
+        let settings = AdaptiveSettings::default();
+        let mut seed = 0.377_f64;
+        let mut next = || {
+            seed = (seed * 9301.0 + 0.2113).fract();
+            seed - 0.5
+        };
+        for _ in 0..200 {
+            let scale = ErrorScale {
+                settings: &settings,
+                weights: std::array::from_fn(|_| (1.0 + next(), 0.5 + next())),
+            };
+            let state = |next: &mut dyn FnMut() -> f64| MotionState::<N> {
+                q: std::array::from_fn(|_| 1e-5 * next()),
+                v: std::array::from_fn(|_| 1e-2 * next()),
+            };
+            let (y, y_new) = (state(&mut next), state(&mut next));
+            let k1 = y;
+            let start = StepStart {
+                t: 0.0,
+                h: 1e-4 * (1.0 + next()),
+                t_new: 1e-4,
+                y: &y,
+                k1: &k1,
+                scale: &scale,
+            };
+            let du: [f64; N] = std::array::from_fn(|_| 1e-3 * next());
+            let dw: [f64; N] = std::array::from_fn(|_| 10.0 * next());
+            let (decay, alpha) = (0.99 + 0.01 * next(), 100.0);
+            let paired = error_squares(&start, &y_new, (&du, &dw), decay, alpha);
+            let mut looped = 0.0;
+            for i in 0..N {
+                looped += scalar_error_square(&start, &y_new, (du[i], dw[i]), i, decay, alpha);
+            }
+            assert_eq!(paired.to_bits(), looped.to_bits(), "N {N}");
+        }
+    }
+
+    #[test]
+    fn the_paired_error_sum_is_the_scalar_one_bit_for_bit() {
+        error_squares_match::<2>();
+        error_squares_match::<3>();
     }
 
     #[test]
