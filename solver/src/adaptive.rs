@@ -61,6 +61,11 @@ impl<const N: usize> ErrorScale<'_, N> {
     pub fn scale(&self, k: usize, y0: &MotionState<N>, y1: &MotionState<N>) -> (f64, f64) {
         let s = self.settings;
         let (wq, wv) = self.weights[k];
+        if s.rtol == 0.0 {
+            // The relative part is +0 for finite states; a non-finite one is refused by the
+            // step's finiteness test whatever its error (`StepSizer::judge`).
+            return (s.atol_position * wq, s.atol_velocity * wv);
+        }
         (
             s.atol_position * wq + s.rtol * y0.q[k].abs().max(y1.q[k].abs()),
             s.atol_velocity * wv + s.rtol * y0.v[k].abs().max(y1.v[k].abs()),
@@ -1053,14 +1058,57 @@ mod tests {
 
     #[test]
     fn non_finite_right_hand_side_stops_at_the_last_good_point() {
-        let mut dp = DormandPrince::<1>::new(AdaptiveSettings::default());
-        let mut y = MotionState { q: [0.0], v: [0.0] };
-        let mut budget = 100_000;
-        let err = dp
-            .integrate(&Blowup, Leg::new(0.0, 1.0, &mut y, &mut budget))
-            .unwrap_err();
-        let t = err.time_reached();
-        assert!(t <= 0.5 && t > 0.49, "{err}");
-        assert!(y.q[0].is_finite() && (y.q[0] - 0.5 * t * t).abs() < 1e-9);
+        // With a relative tolerance, and without one (the scales then skip the states).
+        for rtol in [1e-6, 0.0] {
+            let settings = AdaptiveSettings {
+                rtol,
+                atol_position: 1e-9,
+                atol_velocity: 1e-9,
+                ..AdaptiveSettings::default()
+            };
+            let mut dp = DormandPrince::<1>::new(settings);
+            let mut y = MotionState { q: [0.0], v: [0.0] };
+            let mut budget = 100_000;
+            let err = dp
+                .integrate(&Blowup, Leg::new(0.0, 1.0, &mut y, &mut budget))
+                .unwrap_err();
+            let t = err.time_reached();
+            assert!(t <= 0.5 && t > 0.49, "rtol {rtol}: {err}");
+            assert!(y.q[0].is_finite() && (y.q[0] - 0.5 * t * t).abs() < 1e-9);
+        }
+    }
+
+    #[test]
+    fn scales_without_a_relative_tolerance_are_the_general_form_for_finite_states() {
+        let settings = AdaptiveSettings {
+            rtol: 0.0,
+            atol_position: 3e-12,
+            atol_velocity: 7e-9,
+            ..AdaptiveSettings::default()
+        };
+        let scale = ErrorScale {
+            settings: &settings,
+            weights: [(1.0, 1.0), (0.146, 0.38)],
+        };
+        let y0 = MotionState {
+            q: [-2e-5, 1e300],
+            v: [0.0, -3.5],
+        };
+        let y1 = MotionState {
+            q: [4e-5, -0.0],
+            v: [1e-3, f64::MIN_POSITIVE],
+        };
+        for k in 0..2 {
+            let (wq, wv) = scale.weights[k];
+            let general = (
+                settings.atol_position * wq + 0.0 * y0.q[k].abs().max(y1.q[k].abs()),
+                settings.atol_velocity * wv + 0.0 * y0.v[k].abs().max(y1.v[k].abs()),
+            );
+            let (sq, sv) = scale.scale(k, &y0, &y1);
+            assert_eq!(
+                (sq.to_bits(), sv.to_bits()),
+                (general.0.to_bits(), general.1.to_bits())
+            );
+        }
     }
 }
