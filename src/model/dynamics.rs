@@ -54,6 +54,9 @@ pub struct BearingModel {
     balls_per_radian: f64,
     /// Balls that can be inside the defect at once, plus one (see `for_each_defect_ball`).
     defect_candidates: usize,
+    /// A ball whose defect phase is above this \[rad\] is surely outside the defect: its angle
+    /// plus `PAST_DEFECT_MARGIN`; −∞ when healthy (no ball is ever inside).
+    past_defect: f64,
     /// Cage speed / shaft speed, (1 − γ)/2 \[-\].
     cage_ratio: f64,
     /// Ball spin speed / cage speed, ω_r/ω_c = (d_m/d)(1 + γ) \[-\].
@@ -233,6 +236,7 @@ impl BearingModel {
             offset_angle,
             balls_per_radian: 1.0 / pitch,
             defect_candidates: 0,
+            past_defect: f64::NEG_INFINITY,
             cage_ratio: (1.0 - diameter_ratio(&params)) / 2.0,
             spin_ratio: params.pitch_diameter / params.ball_diameter
                 * (1.0 + diameter_ratio(&params)),
@@ -250,6 +254,11 @@ impl BearingModel {
         }
         .validate(&self.params)?;
         self.defect = DefectGeometry::new(&self.params, width);
+        self.past_defect = if self.defect.is_healthy() {
+            f64::NEG_INFINITY
+        } else {
+            self.defect.angle + PAST_DEFECT_MARGIN
+        };
         // One more than fit in φ_f, for the ball whose Δ rounds across a lattice point.
         // Saturating: the paper's angle 2W/d_b is unbounded for a tiny bore (`as` saturates).
         self.defect_candidates = ((self.defect.angle * self.balls_per_radian) as usize)
@@ -477,12 +486,15 @@ impl BearingModel {
     #[inline(always)]
     pub(super) fn no_ball_in_defect(&self, o: &Orientation) -> bool {
         let angle = self.defect.angle;
+        // Healthy, in one test.
+        if self.past_defect == f64::NEG_INFINITY {
+            return true;
+        }
         match self.params.defect_location {
-            _ if self.defect.is_healthy() => true,
             DefectLocation::Ball => !(o.defect_delta >= 0.0 && o.defect_delta <= angle),
             _ => {
                 let nearest = self.nearest_ball_behind_defect(o);
-                o.defect_delta - self.offset_angle[nearest] > angle + PAST_DEFECT_MARGIN
+                o.defect_delta - self.offset_angle[nearest] > self.past_defect
             }
         }
     }

@@ -187,7 +187,9 @@ impl<'a> StepSystem<'a> {
         let tau = t - self.start_time;
         let shaft_step = self.inputs.shaft_speed * tau;
         let cage_step = self.cage_speed * tau;
-        if shaft_step.abs() > SERIES_LIMIT || cage_step.abs() > SERIES_LIMIT {
+        // Both limits in one vector test (NaN passes, as with two scalar ones).
+        let steps = f64x2::new([cage_step, shaft_step]).abs();
+        if steps.simd_gt(f64x2::splat(SERIES_LIMIT)).any() {
             return self.orientation_afresh(t);
         }
         turned_by_series(self.model, &self.start_orientation, shaft_step, cage_step)
