@@ -255,10 +255,16 @@ fn error_squares<const N: usize>(
         let weights = |k: fn(&(f64, f64)) -> f64| {
             f64x2::new([k(&scale.weights[i]), k(&scale.weights[i + 1])])
         };
-        let sq = f64x2::splat(settings.atol_position) * weights(|w| w.0)
-            + f64x2::splat(settings.rtol) * largest(&y.q, &y_new.q);
-        let sv = f64x2::splat(settings.atol_velocity) * weights(|w| w.1)
-            + f64x2::splat(settings.rtol) * largest(&y.v, &y_new.v);
+        let (mut sq, mut sv) = (
+            f64x2::splat(settings.atol_position) * weights(|w| w.0),
+            f64x2::splat(settings.atol_velocity) * weights(|w| w.1),
+        );
+        // As `ErrorScale::scale`: without a relative tolerance (the model's) its part is +0
+        // for finite states, and a non-finite trial is refused whatever its error.
+        if settings.rtol != 0.0 {
+            sq += f64x2::splat(settings.rtol) * largest(&y.q, &y_new.q);
+            sv += f64x2::splat(settings.rtol) * largest(&y.v, &y_new.v);
+        }
         let du = f64x2::splat(h * h) * pair(sums.0);
         let dw = f64x2::splat(h) * pair(sums.1);
         let decay = f64x2::splat(decay);
@@ -832,9 +838,13 @@ mod tests {
     }
 
     /// The paired error sum is the one-component loop's to the bit (two components: one
-    /// register; three: a register and the one-component remainder).
-    fn error_squares_match<const N: usize>() {
-        let settings = AdaptiveSettings::default();
+    /// register; three: a register and the one-component remainder), with a relative
+    /// tolerance and without one.
+    fn error_squares_match<const N: usize>(rtol: f64) {
+        let settings = AdaptiveSettings {
+            rtol,
+            ..AdaptiveSettings::default()
+        };
         let mut seed = 0.377_f64;
         let mut next = || {
             seed = (seed * 9301.0 + 0.2113).fract();
@@ -873,8 +883,10 @@ mod tests {
 
     #[test]
     fn the_paired_error_sum_is_the_scalar_one_bit_for_bit() {
-        error_squares_match::<2>();
-        error_squares_match::<3>();
+        for rtol in [1e-6, 0.0] {
+            error_squares_match::<2>(rtol);
+            error_squares_match::<3>(rtol);
+        }
     }
 
     #[test]
