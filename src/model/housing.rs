@@ -69,6 +69,73 @@ impl Housing {
     pub fn sensor_acceleration(&self, state: &MotionState<HOUSING_DOF>) -> f64 {
         -(self.sensor_damping * state.v[SENSOR] + self.sensor_stiffness * state.q[SENSOR])
     }
+
+    /// Accelerations and the contact state at time t of the bearing `bearing` in this housing
+    /// (the outputs' evaluation, without a [`HousingSystem`]'s copy of the bearing).
+    pub fn evaluate(
+        &self,
+        bearing: &StepSystem,
+        t: f64,
+        state: &MotionState<HOUSING_DOF>,
+    ) -> ([f64; HOUSING_DOF], super::dynamics::ContactState) {
+        let (q, v) = (&state.q, &state.v);
+        let o = bearing.orientation_at(t);
+        let contact =
+            bearing
+                .model()
+                .contact_state(&o, bearing.slip_at(t), q[0] - q[2], q[1] - q[3]);
+        let ring = Ring::of(bearing);
+        (
+            self.accelerations(&ring, bearing.applied_force(&o), contact.force, q, v),
+            contact,
+        )
+    }
+
+    /// The accelerations given the ring's constants `ring`, the contact force on the ring
+    /// `contact` \[N\] and the applied force `applied` \[N\].
+    #[inline(always)]
+    fn accelerations(
+        &self,
+        ring: &Ring,
+        applied: [f64; 2],
+        contact: [f64; 2],
+        q: &[f64; HOUSING_DOF],
+        v: &[f64; HOUSING_DOF],
+    ) -> [f64; HOUSING_DOF] {
+        let c = ring.damping;
+        // The bearing's damping acts between the rings, like its contacts.
+        let damping_x = c * (v[0] - v[2]);
+        let damping_y = c * (v[1] - v[3]);
+        let ax = (applied[0] - damping_x - contact[0]) * ring.inverse_mass;
+        let ay = (applied[1] - damping_y - contact[1]) * ring.inverse_mass;
+        let axp = (contact[0] + damping_x - self.damping * v[2] - self.stiffness * q[2])
+            * self.inverse_mass;
+        let ayp = (contact[1] + damping_y - self.damping * v[3] - self.stiffness * q[3])
+            * self.inverse_mass;
+        let base = axp * self.axis[0] + ayp * self.axis[1];
+        let az = -self.sensor_damping * v[SENSOR] - self.sensor_stiffness * q[SENSOR] - base;
+        [ax, ay, axp, ayp, az]
+    }
+}
+
+/// The ring's constants in the housing's equations.
+#[derive(Clone, Copy, Debug)]
+struct Ring {
+    /// 1/M \[1/kg\].
+    inverse_mass: f64,
+    /// C \[N·s/m\], between the rings.
+    damping: f64,
+}
+
+impl Ring {
+    #[inline(always)]
+    fn of(bearing: &StepSystem) -> Self {
+        let p = bearing.model().params();
+        Self {
+            inverse_mass: 1.0 / p.inner_ring_mass,
+            damping: p.damping,
+        }
+    }
 }
 
 /// The bearing in its housing over one communication step: what the solvers integrate.
@@ -76,50 +143,22 @@ impl Housing {
 pub struct HousingSystem<'a> {
     bearing: StepSystem<'a>,
     housing: Housing,
-    /// M \[kg\] and C \[N·s/m\] of the ring.
-    inverse_ring_mass: f64,
-    bearing_damping: f64,
+    ring: Ring,
 }
 
 impl<'a> HousingSystem<'a> {
     /// The bearing `bearing` (its angles, inputs and slip) in `housing`.
     pub fn new(bearing: StepSystem<'a>, housing: Housing) -> Self {
-        let p = bearing.model().params();
         Self {
+            ring: Ring::of(&bearing),
             bearing,
             housing,
-            inverse_ring_mass: 1.0 / p.inner_ring_mass,
-            bearing_damping: p.damping,
         }
     }
 
     /// The bearing part.
     pub fn bearing(&self) -> &StepSystem<'a> {
         &self.bearing
-    }
-
-    /// The accelerations given the contact force on the ring `contact` \[N\] and the applied
-    /// force `applied` \[N\].
-    #[inline(always)]
-    fn accelerations(
-        &self,
-        applied: [f64; 2],
-        contact: [f64; 2],
-        q: &[f64; HOUSING_DOF],
-        v: &[f64; HOUSING_DOF],
-    ) -> [f64; HOUSING_DOF] {
-        let h = &self.housing;
-        let c = self.bearing_damping;
-        // The bearing's damping acts between the rings, like its contacts.
-        let damping_x = c * (v[0] - v[2]);
-        let damping_y = c * (v[1] - v[3]);
-        let ax = (applied[0] - damping_x - contact[0]) * self.inverse_ring_mass;
-        let ay = (applied[1] - damping_y - contact[1]) * self.inverse_ring_mass;
-        let axp = (contact[0] + damping_x - h.damping * v[2] - h.stiffness * q[2]) * h.inverse_mass;
-        let ayp = (contact[1] + damping_y - h.damping * v[3] - h.stiffness * q[3]) * h.inverse_mass;
-        let base = axp * h.axis[0] + ayp * h.axis[1];
-        let az = -h.sensor_damping * v[SENSOR] - h.sensor_stiffness * q[SENSOR] - base;
-        [ax, ay, axp, ayp, az]
     }
 
     /// [`SecondOrderSystem::acceleration`], the balls slipping or not: one function for each,
@@ -138,27 +177,9 @@ impl<'a> HousingSystem<'a> {
         } else {
             self.bearing.model().contact_force(&o, x, y)
         };
-        self.accelerations(self.bearing.applied_force(&o), contact, q, v)
-    }
-
-    /// Accelerations and the contact state at time t.
-    pub fn evaluate(
-        &self,
-        t: f64,
-        state: &MotionState<HOUSING_DOF>,
-    ) -> ([f64; HOUSING_DOF], super::dynamics::ContactState) {
-        let (q, v) = (&state.q, &state.v);
-        let o = self.bearing.orientation_at(t);
-        let contact = self.bearing.model().contact_state(
-            &o,
-            self.bearing.slip_at(t),
-            q[0] - q[2],
-            q[1] - q[3],
-        );
-        (
-            self.accelerations(self.bearing.applied_force(&o), contact.force, q, v),
-            contact,
-        )
+        let applied = self.bearing.applied_force(&o);
+        self.housing
+            .accelerations(&self.ring, applied, contact, q, v)
     }
 }
 
@@ -193,8 +214,8 @@ impl SecondOrderSystem<HOUSING_DOF> for HousingSystem<'_> {
             q[1] - q[3],
         );
         let h = &self.housing;
-        let (m, mp) = (self.inverse_ring_mass, h.inverse_mass);
-        let c = self.bearing_damping;
+        let (m, mp) = (self.ring.inverse_mass, h.inverse_mass);
+        let c = self.ring.damping;
         let mut dq = SMatrix::<f64, HOUSING_DOF, HOUSING_DOF>::zeros();
         let mut dv = SMatrix::<f64, HOUSING_DOF, HOUSING_DOF>::zeros();
         let identity = Matrix2::<f64>::identity();

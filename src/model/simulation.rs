@@ -5,7 +5,7 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 use super::dynamics::BearingModel;
-use super::housing::{Housing, HousingSystem};
+use super::housing::Housing;
 use super::integration::{
     advance, Advance, Anchor, Dynamics, Place, Rigid, SlipScratch, SolverState,
 };
@@ -404,7 +404,7 @@ impl Simulation {
                 )
             }
             (Dynamics::Housing { motion, .. }, Some(h)) => {
-                let (a, contact) = HousingSystem::new(bearing, *h).evaluate(time, motion);
+                let (a, contact) = h.evaluate(&bearing, time, motion);
                 (
                     [motion.q[0], motion.q[1]],
                     [motion.v[0], motion.v[1]],
