@@ -13,7 +13,7 @@ use serde::{Deserialize, Serialize};
 use wide::f64x2;
 
 use super::adaptive::{
-    is_finite, AdaptiveSettings, Derivative, ErrorScale, StepStart, Tableau, Trial,
+    is_finite, lane_sums, AdaptiveSettings, Derivative, ErrorScale, StepStart, Tableau, Trial,
 };
 use super::control::{check_step_size, toward, Control, StepSizer, LOG_ERROR_FLOOR};
 use super::{spend_step, MotionState, SecondOrderSystem, SolverError, SolverStats};
@@ -50,24 +50,47 @@ impl<const N: usize> Segment<N> {
         let s = (t - self.t0) / h;
         let (position, velocity) = hermite_weights(s);
         let mut out = self.y0;
-        for i in 0..N {
+        if N % 2 == 1 {
+            // An odd count (the housing's five) two components to a vector register, each
+            // lane the loop below; for the paper model's two the loop measured cheaper.
+            let (y0, y1) = (&self.y0, &self.y1);
             let values = [
-                self.y0.q[i],
-                h * self.y0.v[i],
-                h * h * self.f0.v[i],
-                self.y1.q[i],
-                h * self.y1.v[i],
-                h * h * self.f1.v[i],
+                y0.q,
+                y0.v.map(|v| h * v),
+                self.f0.v.map(|a| h * h * a),
+                y1.q,
+                y1.v.map(|v| h * v),
+                self.f1.v.map(|a| h * h * a),
             ];
-            let (mut q, mut dq) = (0.0, 0.0);
-            for j in 0..6 {
-                q += position[j] * values[j];
-                dq += velocity[j] * values[j];
-            }
-            out.q[i] = q;
-            out.v[i] = dq / h;
+            out.q = lane_sums(position.iter().copied().zip(&values));
+            let dq = lane_sums(velocity.iter().copied().zip(&values));
+            out.v = dq.map(|x| x / h);
+            return out;
+        }
+        for i in 0..N {
+            (out.q[i], out.v[i]) = self.component(i, h, (&position, &velocity));
         }
         out
+    }
+
+    /// Component i of [`Self::interpolate`] with the weights of its instant.
+    #[inline(always)]
+    fn component(&self, i: usize, h: f64, weights: (&[f64; 6], &[f64; 6])) -> (f64, f64) {
+        let (position, velocity) = weights;
+        let values = [
+            self.y0.q[i],
+            h * self.y0.v[i],
+            h * h * self.f0.v[i],
+            self.y1.q[i],
+            h * self.y1.v[i],
+            h * h * self.f1.v[i],
+        ];
+        let (mut q, mut dq) = (0.0, 0.0);
+        for j in 0..6 {
+            q += position[j] * values[j];
+            dq += velocity[j] * values[j];
+        }
+        (q, dq / h)
     }
 }
 
@@ -410,6 +433,46 @@ mod tests {
     use super::*;
     use crate::adaptive::{Dop853, Dopri5};
     use crate::test_problems::LinearOscillator;
+
+    /// The interpolation with an odd count of components (paired lanes) is the one-component
+    /// loop's to the bit.
+    fn odd_interpolation_matches<const N: usize>() {
+        let mut seed = 0.618_f64;
+        let mut next = || {
+            seed = (seed * 7919.0 + 0.377).fract();
+            seed - 0.5
+        };
+        let mut state = || MotionState::<N> {
+            q: std::array::from_fn(|_| 1e-5 * next()),
+            v: std::array::from_fn(|_| 1e-2 * next()),
+        };
+        let segment = Segment {
+            t0: 0.25,
+            y0: state(),
+            f0: state(),
+            t1: 0.25 + 1.3e-4,
+            y1: state(),
+            f1: state(),
+        };
+        let h = segment.t1 - segment.t0;
+        for k in 1..40 {
+            let t = segment.t0 + h * f64::from(k) / 40.0;
+            let (position, velocity) = hermite_weights((t - segment.t0) / h);
+            let got = segment.interpolate(t);
+            for i in 0..N {
+                let (q, v) = segment.component(i, h, (&position, &velocity));
+                assert_eq!(got.q[i].to_bits(), q.to_bits(), "N {N} component {i}");
+                assert_eq!(got.v[i].to_bits(), v.to_bits(), "N {N} component {i}");
+            }
+        }
+    }
+
+    #[test]
+    fn odd_component_counts_interpolate_as_the_one_component_loop() {
+        odd_interpolation_matches::<1>();
+        odd_interpolation_matches::<3>();
+        odd_interpolation_matches::<5>();
+    }
 
     #[test]
     fn paired_hermite_weights_are_the_one_weight_forms_bit_for_bit() {
