@@ -141,8 +141,10 @@ impl BearingModel {
                     if (near >> (2 * j)) & 3 == 0 && self.pair_apart(j, along2, across2, apart) {
                         return None;
                     }
+                    // H as a vector even when 0: these pairs passed the bound above, so a
+                    // second test would seldom skip one.
                     let (oc, os, h) = balls.pair(j);
-                    Some((oc, os, h))
+                    Some((oc, os, Some(h.unwrap_or(f64x2::ZERO))))
                 })
             }
         }
