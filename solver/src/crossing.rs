@@ -399,15 +399,24 @@ impl<const N: usize, S: StepPair, R: StepPair> Crossing<N, S, R> {
             };
             h = h_next.min(scale.settings.max_step);
             controller.next_step = h;
-            // Written in place: a copy of the segment into the memory costs a memcpy call.
-            let segment = self.memory.segment.insert(Segment {
-                t0: t,
-                y0: y,
-                f0: k1,
-                t1: t_new,
-                y1: trial.y,
-                f1: trial.f,
-            });
+            // Written in place, field by field once there is one: a copy of the segment into
+            // the memory costs a memcpy call (with the housing's five components still when
+            // the whole segment is inserted).
+            let segment = match &mut self.memory.segment {
+                Some(segment) => {
+                    (segment.t0, segment.y0, segment.f0) = (t, y, k1);
+                    (segment.t1, segment.y1, segment.f1) = (t_new, trial.y, trial.f);
+                    segment
+                }
+                none => none.insert(Segment {
+                    t0: t,
+                    y0: y,
+                    f0: k1,
+                    t1: t_new,
+                    y1: trial.y,
+                    f1: trial.f,
+                }),
+            };
             if t_new >= t_end {
                 return Ok(segment.interpolate(t_end));
             }
