@@ -8,8 +8,6 @@
 //! right-hand side. It ignores the defect's depth: inside a pass the defect events already
 //! bracket the steps.
 
-use std::f64::consts::TAU;
-
 use super::step_system::StepSystem;
 use crate::solver::crossing::StatePoint;
 
@@ -36,7 +34,9 @@ impl ContactGeometry {
         }
         let params = bearing.model().params();
         let balls = params.ball_count;
-        let (pitch_sin, pitch_cos) = (TAU / f64::from(balls)).sin_cos();
+        // Ball 2's direction is the pitch's (cos, sin), as libm gave it for 2π/Z: no sincos
+        // call per communication step with a rejection (0.5 M a second at 15,500 rpm, W = 2 mm).
+        let [pitch_cos, pitch_sin] = bearing.model().ball_direction(1).to_array();
         let t0 = bearing.start_time();
         let cage_speed = bearing.angles(t0 + 1.0).1 - bearing.angles(t0).1;
         let o = bearing.orientation(t0);

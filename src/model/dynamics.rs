@@ -354,7 +354,7 @@ impl BearingModel {
 
     /// (cos, sin) of ball i's direction relative to ball 1 (from 0; zero past Z).
     #[inline(always)]
-    fn ball_direction(&self, i: usize) -> f64x2 {
+    pub(super) fn ball_direction(&self, i: usize) -> f64x2 {
         self.ball_pairs[i / 2].direction[i % 2]
     }
 
