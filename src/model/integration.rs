@@ -246,6 +246,8 @@ impl Place {
 #[derive(Clone, Debug)]
 pub(super) struct SlipScratch {
     knots: KnotValues,
+    /// The cage speed of the segment's rates \[rad/s\].
+    cage_speed: f64,
     pub(super) segment: SlipSegment,
     events: MergedEvents,
 }
@@ -257,6 +259,7 @@ impl SlipScratch {
             SlipSegment::from_knots(params, &knots, place.time, place.cage_angle, cage_speed);
         Box::new(Self {
             knots,
+            cage_speed,
             segment,
             events: MergedEvents::new(place.time, place.time, []),
         })
@@ -265,16 +268,18 @@ impl SlipScratch {
     /// Moves the segment to `place` (new knots when the cage entered another interval).
     pub(super) fn move_to(&mut self, params: &BearingParams, place: Place, cage_speed: f64) {
         let knot = knot_interval(place.cage_angle, cage_speed);
+        let (time, angle) = (place.time, place.cage_angle);
+        // Within one interval at the same speed (bit for bit) the rates stand.
+        if self.knots.knot == knot && self.cage_speed.to_bits() == cage_speed.to_bits() {
+            self.segment.slide(&self.knots, time, angle, cage_speed);
+            return;
+        }
         if self.knots.knot != knot {
             self.knots = KnotValues::new(params, knot);
         }
-        self.segment.restart(
-            params,
-            &self.knots,
-            place.time,
-            place.cage_angle,
-            cage_speed,
-        );
+        self.cage_speed = cage_speed;
+        self.segment
+            .restart(params, &self.knots, time, angle, cage_speed);
     }
 }
 

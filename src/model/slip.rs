@@ -94,6 +94,12 @@ pub fn knot_interval(cage_angle: f64, cage_speed: f64) -> i64 {
 /// 12 kHz step.
 const TINY_TURN: f64 = 1e-3;
 
+/// Balls 2j and 2j + 1 of `values` in the two lanes of a vector.
+#[inline(always)]
+fn lanes(values: &[f64; MAX_BALLS], j: usize) -> f64x2 {
+    f64x2::new([values[2 * j], values[2 * j + 1]])
+}
+
 /// Every ball's deviation at both knots of one knot interval: what a segment interpolates.
 /// A pure function of the parameters and the interval, kept between steps (the draws cost more
 /// than the rest of a step's slip).
@@ -101,8 +107,12 @@ const TINY_TURN: f64 = 1e-3;
 pub struct KnotValues {
     /// The interval: cage angles [k S, (k + 1) S].
     pub knot: i64,
+    /// s_i at the interval's first knot \[rad\].
     at_start: [f64; MAX_BALLS],
-    at_end: [f64; MAX_BALLS],
+    /// s_i at the second knot minus at the first \[rad\].
+    change: [f64; MAX_BALLS],
+    /// The change over the knot spacing, ds_i/dθ_c \[rad/rad\].
+    slope: [f64; MAX_BALLS],
     /// Largest |deviation| at either knot, so anywhere in the interval \[rad\].
     max_deviation: f64,
     /// cos, sin of 2π i/Z.
@@ -116,19 +126,22 @@ impl KnotValues {
         let mut values = Self {
             knot,
             at_start: [0.0; MAX_BALLS],
-            at_end: [0.0; MAX_BALLS],
+            change: [0.0; MAX_BALLS],
+            slope: [0.0; MAX_BALLS],
             max_deviation: 0.0,
             offset_cos: [0.0; MAX_BALLS],
             offset_sin: [0.0; MAX_BALLS],
         };
         let spacing = TAU / f64::from(params.ball_count);
         for i in 0..params.ball_count as usize {
-            values.at_start[i] = knot_deviation(params, i, knot);
-            values.at_end[i] = knot_deviation(params, i, knot.wrapping_add(1));
-            values.max_deviation = values
-                .max_deviation
-                .max(values.at_start[i].abs())
-                .max(values.at_end[i].abs());
+            let (start, end) = (
+                knot_deviation(params, i, knot),
+                knot_deviation(params, i, knot.wrapping_add(1)),
+            );
+            values.at_start[i] = start;
+            values.change[i] = end - start;
+            values.slope[i] = values.change[i] / KNOT_SPACING;
+            values.max_deviation = values.max_deviation.max(start.abs()).max(end.abs());
             let (s, c) = (spacing * i as f64).sin_cos();
             values.offset_cos[i] = c;
             values.offset_sin[i] = s;
@@ -206,9 +219,45 @@ impl SlipSegment {
         cage_angle: f64,
         cage_speed: f64,
     ) {
+        self.set_rates(params, knots, cage_speed);
+        self.slide(knots, start_time, cage_angle, cage_speed);
+    }
+
+    /// What a segment takes from its interval and the cage speed alone: the rates ds_i/dt, their
+    /// largest magnitude and the largest deviation.
+    fn set_rates(&mut self, params: &BearingParams, knots: &KnotValues, cage_speed: f64) {
         let z = params.ball_count as usize;
+        self.knot = knots.knot;
+        self.ball_count = z;
+        self.max_deviation = knots.max_deviation;
+        // Two balls at a time, each lane with one ball's operations (the same bits); the
+        // padding past Z keeps no rate.
+        let (mut largest, mut any_nan) = (f64x2::ZERO, false);
+        for j in 0..z.div_ceil(2) {
+            let mut rate = lanes(&knots.slope, j) * f64x2::splat(cage_speed);
+            if 2 * j + 1 >= z {
+                rate = f64x2::new([rate.to_array()[0], 0.0]);
+            }
+            let magnitude = rate.abs();
+            // The largest |rate|, NaN if any is (the turn test then fails).
+            largest = magnitude.simd_gt(largest).select(magnitude, largest);
+            any_nan |= magnitude.simd_ne(magnitude).any();
+            let [first, second] = rate.to_array();
+            self.rate[2 * j] = first;
+            self.rate[2 * j + 1] = second;
+        }
+        let [first, second] = largest.to_array();
+        self.max_rate = if any_nan { f64::NAN } else { first.max(second) };
+    }
+
+    /// [`Self::restart`] from `time` \[s\] for a segment last restarted with the same `knots`
+    /// and `cage_speed` (bit for bit): its rates stand, and only what changes with the place is
+    /// computed (each communication point moves the segment within one interval at one speed).
+    pub fn slide(&mut self, knots: &KnotValues, time: f64, cage_angle: f64, cage_speed: f64) {
+        let z = self.ball_count;
         let knot = knots.knot;
         debug_assert_eq!(knot, knot_interval(cage_angle, cage_speed));
+        debug_assert_eq!(knot, self.knot);
         let knot_angle = knot as f64 * KNOT_SPACING;
         let fraction = (cage_angle - knot_angle) / KNOT_SPACING;
         let end_angle = if cage_speed >= 0.0 {
@@ -216,16 +265,13 @@ impl SlipSegment {
         } else {
             knot_angle
         };
-        self.knot = knot;
-        self.start_time = start_time;
+        self.start_time = time;
         self.end_time = if cage_speed == 0.0 {
             f64::INFINITY
         } else {
-            start_time + (end_angle - cage_angle) / cage_speed
+            time + (end_angle - cage_angle) / cage_speed
         };
-        self.ball_count = z;
-        self.max_deviation = knots.max_deviation;
-        let spacing = TAU / f64::from(params.ball_count);
+        let spacing = TAU / z as f64;
         // Ball i's direction: the nominal one turned by its deviation, by series for the usual
         // small ones; (0, 0) past Z.
         let direction = |i: usize, deviation: f64| {
@@ -241,55 +287,34 @@ impl SlipSegment {
             }
         };
         // Two balls at a time, each lane with one ball's operations (the same bits); the
-        // padding past Z keeps no deviation, rate or direction.
-        let lanes =
-            |values: &[f64; MAX_BALLS], j: usize| f64x2::new([values[2 * j], values[2 * j + 1]]);
-        let (mut largest, mut any_nan) = (f64x2::ZERO, false);
-        for j in 0..z.div_ceil(2) {
-            let (a, b) = (lanes(&knots.at_start, j), lanes(&knots.at_end, j));
-            let padded = 2 * j + 1 >= z;
-            let keep = |v: f64x2| {
-                if padded {
-                    f64x2::new([v.to_array()[0], 0.0])
-                } else {
-                    v
-                }
-            };
-            let deviation = keep(a + (b - a) * f64x2::splat(fraction)).to_array();
-            let rate = keep((b - a) / f64x2::splat(KNOT_SPACING) * f64x2::splat(cage_speed));
-            let magnitude = rate.abs();
-            // The largest |rate|, NaN if any is (the turn test then fails).
-            largest = magnitude.simd_gt(largest).select(magnitude, largest);
-            any_nan |= magnitude.simd_ne(magnitude).any();
-            let (c, s) = if f64x2::from(deviation)
-                .abs()
-                .simd_le(f64x2::splat(0.25))
-                .all()
-            {
-                let (sd, cd) = small_angles_sin_cos(f64x2::from(deviation));
+        // padding past Z keeps no deviation or direction.
+        // (Z is at most MAX_BALLS: the bound only spares the index checks.)
+        for j in 0..z.div_ceil(2).min(MAX_BALLS / 2) {
+            let (a, change) = (lanes(&knots.at_start, j), lanes(&knots.change, j));
+            let mut deviation = a + change * f64x2::splat(fraction);
+            if 2 * j + 1 >= z {
+                deviation = f64x2::new([deviation.to_array()[0], 0.0]);
+            }
+            let (c, s) = if deviation.abs().simd_le(f64x2::splat(0.25)).all() {
+                let (sd, cd) = small_angles_sin_cos(deviation);
                 let (c0, s0) = (lanes(&knots.offset_cos, j), lanes(&knots.offset_sin, j));
                 (
                     (c0 * cd - s0 * sd).to_array(),
                     (s0 * cd + c0 * sd).to_array(),
                 )
             } else {
-                let (first, second) = (
-                    direction(2 * j, deviation[0]),
-                    direction(2 * j + 1, deviation[1]),
-                );
+                let [first, second] = deviation.to_array();
+                let (first, second) = (direction(2 * j, first), direction(2 * j + 1, second));
                 ([first.0, second.0], [first.1, second.1])
             };
-            let rate = rate.to_array();
+            let deviation = deviation.to_array();
             for lane in 0..2 {
                 let i = 2 * j + lane;
                 self.deviation[i] = deviation[lane];
-                self.rate[i] = rate[lane];
                 self.cos[i] = c[lane];
                 self.sin[i] = s[lane];
             }
         }
-        let [first, second] = largest.to_array();
-        self.max_rate = if any_nan { f64::NAN } else { first.max(second) };
     }
 
     /// Number of balls.
@@ -497,6 +522,30 @@ mod tests {
         // No slip: no deviation at all.
         let none = SlipSegment::new(&BearingParams::default(), 0.0, 3.0, 1.0);
         assert!((0..9).all(|i| none.deviation(i, 0.5) == 0.0));
+    }
+
+    #[test]
+    fn a_slide_is_a_restart_to_the_bit() {
+        // Odd and even ball counts (a padded last pair or none), both directions.
+        for (balls, speed) in [(9, 80.0), (8, 80.0), (9, -55.0), (7, 0.0)] {
+            let params = BearingParams {
+                ball_count: balls,
+                ..slipping(0.05, 5)
+            };
+            let start = 3.0 * KNOT_SPACING + 0.1;
+            let knots = KnotValues::new(&params, knot_interval(start, speed));
+            let mut segment = SlipSegment::from_knots(&params, &knots, 0.0, start, speed);
+            for step in 1..40 {
+                let (time, angle) = (step as f64 * 1e-3, start + step as f64 * 0.013);
+                if knot_interval(angle, speed) != knots.knot {
+                    break;
+                }
+                segment.slide(&knots, time, angle, speed);
+                let fresh = SlipSegment::new(&params, time, angle, speed);
+                // Debug prints every value's sign and digits: equal text is equal bits.
+                assert_eq!(format!("{segment:?}"), format!("{fresh:?}"), "step {step}");
+            }
+        }
     }
 
     #[test]
