@@ -5,10 +5,8 @@
 //! of their own, re-exported), [`signal`] (statistics and spectra, feature `signal`), [`fmu`] (the
 //! binding of the model to the FMI glue of the `fmi2` crate, which holds every `unsafe`).
 
-// No unsafe code in this crate. Two exceptions: in `fmu`, the 34 `#[no_mangle] extern "C"`
-// functions that the glue's `fmi2::export_fmu!` writes there (the lint counts `no_mangle`); in
-// `model::dynamics`, the one call of the slipping contact force's usual case compiled for
-// AVX, made only after the CPU was found to have AVX.
+// No unsafe code in this crate. The one exception is in `fmu`: the 34 `#[no_mangle] extern "C"`
+// functions that the glue's `fmi2::export_fmu!` writes there (the lint counts `no_mangle`).
 #![deny(unsafe_code)]
 
 pub mod fmu;

@@ -59,10 +59,6 @@ pub struct BearingModel {
     past_defect: f64,
     /// Cage speed / shaft speed, (1 − γ)/2 \[-\].
     cage_ratio: f64,
-    /// The CPU has AVX (detected once, here): the slipping contact force then runs the
-    /// same operations in AVX's encoding, see `usual_slipped_sum_avx`.
-    #[cfg(target_arch = "x86_64")]
-    avx: bool,
     /// Ball spin speed / cage speed, ω_r/ω_c = (d_m/d)(1 + γ) \[-\].
     spin_ratio: f64,
     defect: DefectGeometry,
@@ -245,8 +241,6 @@ impl BearingModel {
             spin_ratio: params.pitch_diameter / params.ball_diameter
                 * (1.0 + diameter_ratio(&params)),
             defect: DefectGeometry::new(&params, 0.0),
-            #[cfg(target_arch = "x86_64")]
-            avx: std::arch::is_x86_feature_detected!("avx"),
         };
         model.set_defect_width(defect_width)?;
         Ok(model)
@@ -609,13 +603,9 @@ impl BearingModel {
     }
 
     /// [`Self::contact_force`] with every ball at its own, slipped angle: each ball's
-    /// direction and defect phase from the knot segment. With `AVX` the usual case's sum runs
-    /// in AVX's encoding where the CPU has it ([`Self::usual_slipped_sum_avx`], the same
-    /// bits); without, inlined in the caller's instruction set: for a caller whose own
-    /// evaluation is small (the paper model's), where that call costs more than its register
-    /// moves save.
+    /// direction and defect phase from the knot segment.
     #[inline(always)]
-    pub fn contact_force_slipping<const AVX: bool>(
+    pub fn contact_force_slipping(
         &self,
         o: &Orientation,
         segment: &SlipSegment,
@@ -629,69 +619,18 @@ impl BearingModel {
         let [f_along, f_across] = if near == 0 && segment.all_turns_tiny(tau) {
             // The usual case, without a test per pair: every turn by the two-term series and
             // no ball near the defect.
-            #[cfg(target_arch = "x86_64")]
-            if AVX && self.avx {
-                let [f_along, f_across] =
-                    self.usual_slipped_sum_avx(segment, tau, [along, across], reach);
-                return from_cage_frame(o, f_along, f_across);
-            }
-            self.usual_slipped_sum(segment, tau, along, across, reach)
+            let pairs = (self.params.ball_count as usize)
+                .div_ceil(2)
+                .min(MAX_BALLS / 2);
+            self.sum_slipped_pairs(along, across, reach, pairs, |j| {
+                let (oc, os) = segment.pair_turned(j, tau);
+                (oc, os, None)
+            })
         } else {
             let balls = SlippedPairs::new(self, o, segment, tau, near);
             self.sum_slipped_pairs_of(&balls, along, across, reach)
         };
         from_cage_frame(o, f_along, f_across)
-    }
-
-    /// The usual case of [`Self::contact_force_slipping`] (no ball near the defect, every turn
-    /// by the two-term series): the cage-frame force with the ring at (along, across) \[m\].
-    #[inline(always)]
-    fn usual_slipped_sum(
-        &self,
-        segment: &SlipSegment,
-        tau: f64,
-        along: f64,
-        across: f64,
-        reach: f64,
-    ) -> [f64; 2] {
-        let pairs = (self.params.ball_count as usize)
-            .div_ceil(2)
-            .min(MAX_BALLS / 2);
-        self.sum_slipped_pairs(along, across, reach, pairs, |j| {
-            let (oc, os) = segment.pair_turned(j, tau);
-            (oc, os, None)
-        })
-    }
-
-    /// [`Self::usual_slipped_sum`] compiled for AVX, on a CPU that has it (`Self::avx`): the
-    /// same operations in the same order, so the same bits (AVX alone, without FMA, has no
-    /// other rounding); its three-operand forms spare the register moves that SSE2's
-    /// two-operand ones need in the slipped pairs' loop.
-    #[cfg(target_arch = "x86_64")]
-    #[allow(unsafe_code)]
-    #[inline(always)]
-    fn usual_slipped_sum_avx(
-        &self,
-        segment: &SlipSegment,
-        tau: f64,
-        ring: [f64; 2],
-        reach: f64,
-    ) -> [f64; 2] {
-        #[target_feature(enable = "avx")]
-        #[inline(never)]
-        fn with_avx(
-            model: &BearingModel,
-            segment: &SlipSegment,
-            tau: f64,
-            ring: [f64; 2],
-            reach: f64,
-        ) -> [f64; 2] {
-            model.usual_slipped_sum(segment, tau, ring[0], ring[1], reach)
-        }
-        debug_assert!(self.avx);
-        // SAFETY: called only when `self.avx`, which `BearingModel::new` sets from
-        // `is_x86_feature_detected!("avx")`: this CPU executes AVX instructions.
-        unsafe { with_avx(self, segment, tau, ring, reach) }
     }
 
     /// [`Self::sum_slipped_pairs`] of `balls`, each pair tested for its turns and the defect:
@@ -775,7 +714,7 @@ impl BearingModel {
     pub fn contact_force_with(&self, o: &Orientation, slip: Slip, x: f64, y: f64) -> [f64; 2] {
         match slip {
             None => self.contact_force(o, x, y),
-            Some((segment, tau)) => self.contact_force_slipping::<true>(o, segment, tau, x, y),
+            Some((segment, tau)) => self.contact_force_slipping(o, segment, tau, x, y),
         }
     }
 }
@@ -818,13 +757,6 @@ mod tests {
 
     #[test]
     fn two_lane_slipping_force_is_the_ball_by_ball_sum_to_the_bit() {
-        #[cfg(target_arch = "x86_64")]
-        if !BearingModel::new(BearingParams::default(), 0.0)
-            .unwrap()
-            .avx
-        {
-            eprintln!("this CPU has no AVX: the slipping force's AVX form is not compared");
-        }
         let locations = [
             DefectLocation::InnerRace,
             DefectLocation::OuterRace,
@@ -852,10 +784,7 @@ mod tests {
                     // τ from a few µs (the two-term turn) to a turn past the series limits.
                     for tau in [3e-6, 8e-5, 4e-3, 0.3] {
                         let (x, y) = (30e-6 * (0.01 * k as f64).cos(), -25e-6 + 1e-7 * k as f64);
-                        // AVX's form where the CPU has it, and SSE2's: the same bits.
-                        let fast = m.contact_force_slipping::<true>(&o, &segment, tau, x, y);
-                        let sse2 = m.contact_force_slipping::<false>(&o, &segment, tau, x, y);
-                        assert_eq!(fast.map(f64::to_bits), sse2.map(f64::to_bits), "{p:?}");
+                        let fast = m.contact_force_slipping(&o, &segment, tau, x, y);
                         let (along, across) = to_cage_frame(&o, x, y);
                         let (mut f_along, mut f_across) = (0.0, 0.0);
                         for i in 0..z as usize {

@@ -344,7 +344,7 @@ impl<'a> StepSystem<'a> {
             None => self.model.contact_force(o, x, y),
             Some(segment) => {
                 self.model
-                    .contact_force_slipping::<true>(o, segment, t - segment.start_time, x, y)
+                    .contact_force_slipping(o, segment, t - segment.start_time, x, y)
             }
         }
     }
@@ -417,17 +417,10 @@ impl<'a> StepSystem<'a> {
         v: &[f64; 2],
     ) -> [f64; 2] {
         let o = self.orientation(t);
-        let contact = match self.slip {
-            // Inlined, in the caller's instruction set: here the call to the AVX form costs
-            // more than its register moves save (the housing's larger evaluation gains).
-            Some(segment) if SLIPPING => self.model.contact_force_slipping::<false>(
-                &o,
-                segment,
-                t - segment.start_time,
-                q[0],
-                q[1],
-            ),
-            _ => self.model.contact_force(&o, q[0], q[1]),
+        let contact = if SLIPPING {
+            self.contact_force(&o, t, q[0], q[1])
+        } else {
+            self.model.contact_force(&o, q[0], q[1])
         };
         self.acceleration_from(self.applied_force(&o), contact, v)
     }
