@@ -83,7 +83,7 @@ impl DefectGeometry {
 /// (rem_euclid keeps the sign of a negative multiple) and quotients past 2^50 take rem_euclid.
 #[inline]
 pub fn reduce_angle(x: f64, period: f64) -> f64 {
-    let quotient = (x / period).floor();
+    let quotient = floor(x / period);
     if quotient.abs() < LARGEST_FAST_QUOTIENT {
         let r = (-quotient).mul_add(period, x);
         if r > 0.0 {
@@ -98,6 +98,18 @@ pub fn reduce_angle(x: f64, period: f64) -> f64 {
 
 /// Beyond this quotient [`reduce_angle`] leaves the reduction to `rem_euclid`.
 const LARGEST_FAST_QUOTIENT: f64 = (1u64 << 50) as f64;
+
+/// ⌊x⌋, to the bit: by truncation for 0 < x < 2^52, where it is the floor (an integer there is
+/// exact in an f64 and in an i64), otherwise `f64::floor` (a library call without SSE4.1, about
+/// 24 instructions with its call).
+#[inline(always)]
+pub(super) fn floor(x: f64) -> f64 {
+    if x > 0.0 && x < (1u64 << 52) as f64 {
+        (x as i64) as f64
+    } else {
+        x.floor()
+    }
+}
 
 /// (θ_f − θ_i) mod 2π in [0, 2π): wrap-safe, unlike mod(θ_f, 2π) − mod(θ_i, 2π).
 #[inline]
@@ -484,6 +496,34 @@ mod tests {
         // Outside the reduced range, and a defect as wide as the pitch: the library forms.
         assert_eq!(first_indices(7.5, 0.5, 0.2, 1.0), (16.0, 15.0));
         assert_eq!(first_indices(0.3, 0.5, 0.6, -1.0), (0.0, -1.0));
+    }
+
+    #[test]
+    fn floor_is_f64_floor_to_the_bit() {
+        let two52 = (1u64 << 52) as f64;
+        let values = [
+            0.0,
+            -0.0,
+            1e-300,
+            0.5,
+            1.0,
+            1.0 - f64::EPSILON / 2.0,
+            8.999_999_999_999_998,
+            12345.678,
+            two52 - 0.5,
+            two52,
+            two52 + 2.0,
+            1e300,
+            -0.5,
+            -1.0,
+            -7.25,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+        ];
+        for x in values {
+            assert_eq!(floor(x).to_bits(), x.floor().to_bits(), "floor({x:e})");
+        }
     }
 
     #[test]

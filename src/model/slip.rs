@@ -76,7 +76,7 @@ pub fn knot_deviation(params: &BearingParams, ball: usize, knot: i64) -> f64 {
 /// never starts with a sliver.
 pub fn knot_interval(cage_angle: f64, cage_speed: f64) -> i64 {
     let position = cage_angle / KNOT_SPACING;
-    let below = position.floor();
+    let below = super::defect::floor(position);
     let fraction = position - below;
     let near = 1e-12 * position.abs().max(1.0);
     let k = if cage_speed > 0.0 && 1.0 - fraction <= near {

@@ -209,6 +209,9 @@ impl BearingModel {
         let k = f64x2::splat(self.stiffness);
         let mut out = ContactState::default();
         let mut force = f64x2::ZERO;
+        // Each lane's largest load and H: a maximum is exact whatever the order.
+        let mut max_loads = f64x2::ZERO;
+        let mut max_excitation = f64x2::ZERO;
         for j in 0..pairs {
             let Some((oc, os, h)) = pair(j) else {
                 continue;
@@ -223,21 +226,31 @@ impl BearingModel {
                 None => {}
             }
             let contact = overlap.fast_max(f64x2::ZERO);
-            let q = (k * contact * contact.sqrt()).to_array();
-            let (c, s, overlap) = (c.to_array(), s.to_array(), overlap.to_array());
-            let h = h.map(f64x2::to_array);
-            for lane in 0..2 {
-                if let Some(h) = h {
-                    out.defect_excitation = out.defect_excitation.max(h[lane]);
-                }
-                force += f64x2::splat(q[lane]) * f64x2::new([c[lane], s[lane]]);
-                // A load is never NaN or −0.0: this is f64::max.
-                if q[lane] > out.max_ball_load {
-                    out.max_ball_load = q[lane];
-                }
-                out.loaded_balls += u32::from(overlap[lane] > 0.0);
+            let q = k * contact * contact.sqrt();
+            if let Some(h) = h {
+                // h > max ? h : max, which is f64::max(max, h) for a max never NaN, and keeps
+                // +0.0 against −0.0 (as f64::max does from its +0.0 start).
+                max_excitation = h.fast_max(max_excitation);
             }
+            // Ball 2j's (x, y) terms, then ball 2j + 1's: the products of `q` in each.
+            let (x_terms, y_terms) = ((q * c).to_array(), (q * s).to_array());
+            force += f64x2::new([x_terms[0], y_terms[0]]);
+            force += f64x2::new([x_terms[1], y_terms[1]]);
+            // A load is never NaN or −0.0 (fast_max gives +0.0 for both): this is f64::max.
+            max_loads = max_loads.fast_max(q);
+            let loaded = overlap.simd_gt(f64x2::ZERO).to_bitmask();
+            out.loaded_balls += (loaded & 1) + (loaded >> 1);
         }
+        let larger = |lanes: f64x2| {
+            let [even, odd] = lanes.to_array();
+            if odd > even {
+                odd
+            } else {
+                even
+            }
+        };
+        out.max_ball_load = larger(max_loads);
+        out.defect_excitation = larger(max_excitation);
         out.force = force.to_array();
         out
     }
