@@ -1,6 +1,6 @@
 //! Speed figures, each with its target (a benchmark that prints, not a timed test):
 //! `cargo bench --bench speed`, or every figure of docs/PERFORMANCE.md with `scripts/bench.sh`.
-//! Each figure is the best of several runs of 1 simulated second at 12 kHz output, with the
+//! Each figure is the best of several runs (after two untimed ones) of 1 simulated second at 12 kHz output, with the
 //! solver's counters and the accuracy against a tolerance-1e-10 run of the same method. Times
 //! are the thread's CPU time (the wall clock is printed too): on a machine shared with builds
 //! the wall clock measures the neighbours.
@@ -22,13 +22,18 @@ use fmi2::types::{fmi2Status, fmi2True};
 
 const REPEATS: usize = 7;
 
+/// Runs before the timed ones, not counted: the first runs of a process (cold caches, a vCPU
+/// still being scheduled in) measured up to 16 % slower than the rest (case 1, 5.00 against
+/// 4.32 ms, the first figure of two otherwise equal runs of this benchmark).
+const WARM_UP: usize = 2;
+
 use bearing::fmu::REAL_OUTPUTS as OUTPUTS;
 
 /// Best thread CPU time \[s\] of 12,000 fmi2DoStep of 1/12,000 s, each followed by fmi2GetReal of
 /// the 17 Real outputs, through the exported C functions in-process (defaults: case 1).
 fn through_the_c_abi() -> f64 {
     let mut best = f64::INFINITY;
-    for _ in 0..REPEATS {
+    for run in 0..WARM_UP + REPEATS {
         let Ok(fmu) = harness::Fmu::<BearingFmu>::with("bench", GUID, false) else {
             panic!("fmi2Instantiate refused");
         };
@@ -51,7 +56,9 @@ fn through_the_c_abi() -> f64 {
                 );
             }
         }
-        best = best.min(harness::thread_cpu_seconds() - start);
+        if run >= WARM_UP {
+            best = best.min(harness::thread_cpu_seconds() - start);
+        }
         assert!(values[4].is_finite());
     }
     best
@@ -66,7 +73,13 @@ fn simulate(
     let mut best = f64::INFINITY;
     let mut wall_best = f64::INFINITY;
     let mut result = None;
-    for _ in 0..REPEATS {
+    // A reference run at a tight tolerance is run once, untimed.
+    let (warm_up, repeats) = if tolerance < 1e-9 {
+        (0, 1)
+    } else {
+        (WARM_UP, REPEATS)
+    };
+    for run in 0..warm_up + repeats {
         let start = Instant::now();
         let cpu_start = harness::thread_cpu_seconds();
         let mut sim = Simulation::new(
@@ -83,12 +96,11 @@ fn simulate(
         let out = run_sampled(&mut sim, 1.0 / CWRU_SAMPLE_RATE, 12_000, |_| inputs)
             .expect("run completes");
         let cpu = harness::thread_cpu_seconds() - cpu_start;
-        wall_best = wall_best.min(start.elapsed().as_secs_f64());
-        best = best.min(cpu);
-        result = Some((out, sim.solver_stats()));
-        if tolerance < 1e-9 {
-            break;
+        if run >= warm_up {
+            wall_best = wall_best.min(start.elapsed().as_secs_f64());
+            best = best.min(cpu);
         }
+        result = Some((out, sim.solver_stats()));
     }
     let (out, stats) = result.expect("at least one run");
     if tolerance >= 1e-9 {
